@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(sedsph VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=x86-64-v2 -DNDEBUG")
+
+option(SEDSPH_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
+option(SEDSPH_TSAN "Build with ThreadSanitizer" OFF)
+option(SEDSPH_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+
+find_package(OpenMP REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GTest REQUIRED)
+
+add_compile_options(-Wall -Wextra)
+if(SEDSPH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SEDSPH_TSAN)
+  add_compile_options(-fsanitize=thread)
+  add_link_options(-fsanitize=thread)
+endif()
+
+# The solver library: every concern in its own folder (core, physics, solver, io, analysis).
+file(GLOB SEDSPH_SOURCES CONFIGURE_DEPENDS
+  src/core/*.cpp src/physics/*.cpp src/driver/*.cpp src/solver/*.cpp src/io/*.cpp src/analysis/*.cpp)
+add_library(sedsph_lib STATIC ${SEDSPH_SOURCES})
+target_include_directories(sedsph_lib PUBLIC src)
+target_compile_definitions(sedsph_lib PUBLIC SEDSPH_VERSION="${PROJECT_VERSION}"
+  SEDSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(sedsph_lib PUBLIC OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus)
+
+add_executable(sedsph src/app/main.cpp)
+target_link_libraries(sedsph PRIVATE sedsph_lib CLI11::CLI11)
+
+enable_testing()
+add_subdirectory(tests)
+if(SEDSPH_BENCH)
+  add_subdirectory(bench)
+endif()

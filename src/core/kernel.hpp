@@ -1,0 +1,66 @@
+// Smoothing kernels (MODEL.md §2). Both have support 2h. grad_factor(r) = (dW/dr)/r so that
+// grad_i W_ij = r_ij * grad_factor(|r_ij|).
+#pragma once
+#include <numbers>
+#include <string>
+
+#include "core/vec.hpp"
+
+namespace sedsph {
+
+enum class KernelType { CubicSpline, WendlandC2 };
+
+// Cubic spline, Monaghan & Lattanzio (1985); 2D normalisation 10/(7 pi h^2).
+struct CubicSplineKernel {
+  double h, inv_h, alpha;
+  explicit CubicSplineKernel(double h_)
+      : h(h_), inv_h(1.0 / h_), alpha(kDim == 2 ? 10.0 / (7.0 * std::numbers::pi * h_ * h_)
+                                                 : 1.0 / (std::numbers::pi * h_ * h_ * h_)) {}
+  double support() const { return 2.0 * h; }
+  double W(double r) const {
+    const double q = r * inv_h;
+    if (q < 1.0) return alpha * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+    if (q < 2.0) { const double t = 2.0 - q; return alpha * 0.25 * t * t * t; }
+    return 0.0;
+  }
+  double grad_factor(double r) const {
+    const double q = r * inv_h;
+    if (q < 1.0) return alpha * inv_h * inv_h * (-3.0 + 2.25 * q);
+    if (q < 2.0) { const double t = 2.0 - q; return -0.75 * alpha * inv_h * t * t / r; }
+    return 0.0;
+  }
+};
+
+// Wendland C2 (Wendland 1995); 2D normalisation 7/(4 pi h^2), support 2h.
+struct WendlandC2Kernel {
+  double h, inv_h, alpha;
+  explicit WendlandC2Kernel(double h_)
+      : h(h_), inv_h(1.0 / h_), alpha(kDim == 2 ? 7.0 / (4.0 * std::numbers::pi * h_ * h_)
+                                                 : 21.0 / (16.0 * std::numbers::pi * h_ * h_ * h_)) {}
+  double support() const { return 2.0 * h; }
+  double W(double r) const {
+    const double q = r * inv_h;
+    if (q >= 2.0) return 0.0;
+    const double t = 1.0 - 0.5 * q, t2 = t * t;
+    return alpha * t2 * t2 * (2.0 * q + 1.0);
+  }
+  double grad_factor(double r) const {
+    const double q = r * inv_h;
+    if (q >= 2.0) return 0.0;
+    const double t = 1.0 - 0.5 * q;
+    return -5.0 * alpha * inv_h * inv_h * t * t * t;  // (dW/dr)/r = -5 alpha q t^3 /(h r)
+  }
+};
+
+inline const char* to_string(KernelType k) {
+  return k == KernelType::CubicSpline ? "cubic_spline" : "wendland_c2";
+}
+
+// Call f(kernel) with the concrete kernel type: the one place where the kernel option is resolved.
+template <class F>
+decltype(auto) with_kernel(KernelType type, double h, F&& f) {
+  if (type == KernelType::WendlandC2) return f(WendlandC2Kernel(h));
+  return f(CubicSplineKernel(h));
+}
+
+}  // namespace sedsph

@@ -1,0 +1,49 @@
+#include "core/neighbour_grid.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace sedsph {
+
+NeighbourGrid::NeighbourGrid(const Box& domain, double support, bool periodic_x)
+    : domain_(domain), support_(support), periodic_x_(periodic_x) {
+  const double lx = domain.max[0] - domain.min[0], lz = domain.max[1] - domain.min[1];
+  nx_ = std::max(1, static_cast<int>(std::floor(lx / support)));
+  nz_ = std::max(1, static_cast<int>(std::floor(lz / support)));
+  cell_size_x_ = lx / nx_;  // >= support
+  cell_size_z_ = lz / nz_;
+  if (periodic_x_) {
+    if (nx_ < 3) throw std::invalid_argument("periodic x needs a domain at least 3 kernel supports wide");
+    period_ = lx;
+    inv_period_ = 1.0 / lx;
+  }
+  cell_start_.assign(static_cast<std::size_t>(nx_) * nz_ + 1, 0);
+}
+
+int NeighbourGrid::cell_of(const Vec& x) const {
+  int cx = static_cast<int>((x[0] - domain_.min[0]) / cell_size_x_);
+  int cz = static_cast<int>((x[1] - domain_.min[1]) / cell_size_z_);
+  cx = std::clamp(cx, 0, nx_ - 1);
+  cz = std::clamp(cz, 0, nz_ - 1);
+  return cz * nx_ + cx;
+}
+
+const std::vector<std::uint32_t>& NeighbourGrid::build(const std::vector<Vec>& pos) {
+  const std::size_t n = pos.size();
+  const std::size_t ncell = static_cast<std::size_t>(nx_) * nz_;
+  cell_of_particle_.resize(n);
+  std::fill(cell_start_.begin(), cell_start_.end(), 0u);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = static_cast<std::uint32_t>(cell_of(pos[i]));
+    cell_of_particle_[i] = c;
+    ++cell_start_[c + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+  // Counting sort, stable: keeps the previous order within a cell.
+  order_.resize(n);
+  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) order_[fill[cell_of_particle_[i]]++] = static_cast<std::uint32_t>(i);
+  return order_;
+}
+
+}  // namespace sedsph

@@ -1,0 +1,59 @@
+// Cell-linked list with particles sorted by cell and cell-start offsets (STYLE.md §4).
+// Cells are at least one kernel support wide, so a particle's neighbours lie in the 3x3 block
+// of cells around its own. Optional periodicity along x (minimum-image separation).
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "core/vec.hpp"
+
+namespace sedsph {
+
+struct Box {
+  Vec min, max;
+  bool contains(const Vec& x) const {
+    for (int k = 0; k < kDim; ++k)
+      if (!(x[k] >= min[k] && x[k] <= max[k])) return false;  // NaN-safe
+    return true;
+  }
+};
+
+class NeighbourGrid {
+ public:
+  NeighbourGrid() = default;
+  NeighbourGrid(const Box& domain, double support, bool periodic_x);
+
+  // Bin particles by cell. Returns the permutation that sorts them by cell (new i <- old perm[i]).
+  // Every position must lie inside the domain box (escapees are removed before this is called).
+  const std::vector<std::uint32_t>& build(const std::vector<Vec>& pos);
+
+  // Minimum-image separation r_i - r_j.
+  Vec separation(const Vec& xi, const Vec& xj) const {
+    Vec r = xi - xj;
+    if (periodic_x_) r[0] -= period_ * std::nearbyint(r[0] * inv_period_);
+    return r;
+  }
+  // Wrap a position back into the periodic interval along x.
+  void wrap(Vec& x) const {
+    if (periodic_x_) x[0] -= period_ * std::floor((x[0] - domain_.min[0]) * inv_period_);
+  }
+
+  int cells_x() const { return nx_; }
+  int cells_z() const { return nz_; }
+  double support() const { return support_; }
+  bool periodic_x() const { return periodic_x_; }
+  const Box& domain() const { return domain_; }
+  // Particles of cell c are order()[cell_start()[c] .. cell_start()[c+1]).
+  const std::vector<std::uint32_t>& order() const { return order_; }
+  const std::vector<std::uint32_t>& cell_start() const { return cell_start_; }
+  int cell_of(const Vec& x) const;
+
+ private:
+  Box domain_{};
+  double support_ = 0, cell_size_x_ = 0, cell_size_z_ = 0, period_ = 0, inv_period_ = 0;
+  bool periodic_x_ = false;
+  int nx_ = 0, nz_ = 0;
+  std::vector<std::uint32_t> order_, cell_start_, cell_of_particle_;
+};
+
+}  // namespace sedsph

@@ -1,0 +1,53 @@
+// Struct-of-arrays particle storage (STYLE.md §1). Hot state used by the interaction loops is
+// kept apart from the derived per-step fields and the integrator's scratch copies.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "core/vec.hpp"
+
+namespace sedsph {
+
+enum class Kind : std::uint8_t { Fluid = 0, Boundary = 1 };
+
+struct Particles {
+  // --- state (saved in checkpoints, permuted when particles are sorted by cell) ---
+  std::vector<Vec> pos, vel;
+  std::vector<double> rho, mass;
+  std::vector<double> p_background;  // Tait background pressure per particle (MODEL.md §7)
+  std::vector<Kind> kind;
+  std::vector<std::uint8_t> phase;     // fluid: phase index; boundary: index of its fluid-facing phase
+  std::vector<std::uint8_t> layer;     // boundary: 0 on the wall line (repulsive source), 1.. outward
+  std::vector<std::uint16_t> motion;   // boundary: motion index (0 = fixed)
+  std::vector<std::uint32_t> id;       // stable identity across sorting
+  std::vector<Vec> normal;             // boundary: unit normal pointing into the fluid
+  std::vector<double> wall_dist;       // boundary: distance behind the wall line (layer * spacing)
+  std::vector<double> spacing;         // boundary: spacing of its wall (Delta b)
+  // integrator start-of-step copies
+  std::vector<Vec> pos0, vel0;
+  std::vector<double> rho0;
+
+  // --- derived per evaluation ---
+  std::vector<double> press;           // from the EOS
+  std::vector<Vec> acc;                // du/dt
+  std::vector<double> drho;            // drho/dt
+  std::vector<Vec> xsph;               // XSPH velocity correction
+  std::vector<double> shear_rate;      // |gamma_dot| (P-16)
+  std::vector<double> eta;             // effective dynamic viscosity (Pa s)
+  std::vector<double> tau_y;           // yield stress (Pa)
+  std::vector<double> conc;            // sediment concentration C (P-21)
+  std::vector<SymTensor> sps;          // SPS stress / rho (MODEL.md §4)
+
+  std::size_t size() const { return pos.size(); }
+  bool is_fluid(std::size_t i) const { return kind[i] == Kind::Fluid; }
+
+  void resize(std::size_t n);
+  // Append one particle (state only; derived fields are sized by resize()).
+  void push(const Vec& x, const Vec& u, double rho_, double m, Kind k, std::uint8_t ph);
+  // Reorder every state field by perm (new index i takes old index perm[i]).
+  void permute(const std::vector<std::uint32_t>& perm);
+  // Remove particles whose flag is set; returns the number removed.
+  std::size_t remove_if_flagged(const std::vector<std::uint8_t>& flag);
+};
+
+}  // namespace sedsph

@@ -1,0 +1,479 @@
+#include "io/case_file.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+namespace sedsph {
+
+namespace {
+
+std::string where(const toml::node* n, const std::string& fallback_file) {
+  if (!n) return fallback_file;
+  const auto& src = n->source();
+  std::string file = src.path ? *src.path : fallback_file;
+  return file + ":" + std::to_string(src.begin.line);
+}
+
+std::string describe(const toml::node& n) {
+  std::ostringstream os;
+  switch (n.type()) {
+    case toml::node_type::string: os << "the string \"" << *n.value<std::string>() << "\""; break;
+    case toml::node_type::integer: os << *n.value<long long>(); break;
+    case toml::node_type::floating_point: os << *n.value<double>(); break;
+    case toml::node_type::boolean: os << (*n.value<bool>() ? "true" : "false"); break;
+    case toml::node_type::array: os << "an array"; break;
+    case toml::node_type::table: os << "a table"; break;
+    default: os << "a date/time"; break;
+  }
+  return os.str();
+}
+
+// Reads one table: typed getters with defaults, ranges, and an unknown-key check at the end.
+class Reader {
+ public:
+  Reader(const toml::table& t, std::string prefix, const std::string& file, const toml::node* self)
+      : t_(t), prefix_(std::move(prefix)), file_(file), self_(self) {}
+
+  [[noreturn]] void fail(const toml::node* n, const std::string& key, const std::string& what) const {
+    throw CaseError(where(n ? n : self_, file_) + ": key '" + full(key) + "': " + what);
+  }
+  std::string full(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  const toml::node* node(const std::string& key) {
+    used_.insert(key);
+    return t_.get(key);
+  }
+  bool has(const std::string& key) const { return t_.contains(key); }
+
+  double number(const std::string& key, std::optional<double> def, double lo = -HUGE_VAL,
+                double hi = HUGE_VAL, bool lo_open = false) {
+    const toml::node* n = node(key);
+    if (!n) {
+      if (!def) fail(nullptr, key, "missing required key (expected a number)");
+      return *def;
+    }
+    if (!n->is_number()) fail(n, key, "expected a number, got " + describe(*n));
+    const double v = *n->value<double>();
+    const bool below = lo_open ? !(v > lo) : !(v >= lo);
+    if (!std::isfinite(v) || below || !(v <= hi)) {
+      std::ostringstream os;
+      os << "expected a number " << (lo_open ? "> " : ">= ") << lo;
+      if (hi != HUGE_VAL) os << " and <= " << hi;
+      os << ", got " << describe(*n);
+      fail(n, key, os.str());
+    }
+    return v;
+  }
+  long long integer(const std::string& key, long long def, long long lo, long long hi) {
+    const toml::node* n = node(key);
+    if (!n) return def;
+    if (!n->is_integer()) fail(n, key, "expected an integer, got " + describe(*n));
+    const long long v = *n->value<long long>();
+    if (v < lo || v > hi)
+      fail(n, key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                       "], got " + std::to_string(v));
+    return v;
+  }
+  bool boolean(const std::string& key, bool def) {
+    const toml::node* n = node(key);
+    if (!n) return def;
+    if (!n->is_boolean()) fail(n, key, "expected true or false, got " + describe(*n));
+    return *n->value<bool>();
+  }
+  std::string string(const std::string& key, std::optional<std::string> def) {
+    const toml::node* n = node(key);
+    if (!n) {
+      if (!def) fail(nullptr, key, "missing required key (expected a string)");
+      return *def;
+    }
+    if (!n->is_string()) fail(n, key, "expected a string, got " + describe(*n));
+    return *n->value<std::string>();
+  }
+  template <class E>
+  E choice(const std::string& key, E def, const std::vector<std::pair<std::string, E>>& opts) {
+    const toml::node* n = node(key);
+    std::string list;
+    for (const auto& [s, e] : opts) list += (list.empty() ? "\"" : ", \"") + s + "\"";
+    if (!n) return def;
+    if (n->is_string()) {
+      const std::string s = *n->value<std::string>();
+      for (const auto& [name, e] : opts)
+        if (name == s) return e;
+    }
+    fail(n, key, "expected one of " + list + ", got " + describe(*n));
+  }
+  Vec vec(const std::string& key, std::optional<Vec> def) {
+    const toml::node* n = node(key);
+    if (!n) {
+      if (!def) fail(nullptr, key, "missing required key (expected [x, z])");
+      return *def;
+    }
+    return as_vec(n, key);
+  }
+  Vec as_vec(const toml::node* n, const std::string& key) const {
+    const toml::array* a = n->as_array();
+    if (!a || a->size() != kDim) fail(n, key, "expected an array of " + std::to_string(kDim) + " numbers [x, z], got " + describe(*n));
+    Vec v;
+    for (int k = 0; k < kDim; ++k) {
+      const toml::node* e = a->get(k);
+      if (!e->is_number() || !std::isfinite(*e->value<double>()))
+        fail(n, key, "expected finite numbers in [x, z], got " + describe(*e));
+      v[k] = *e->value<double>();
+    }
+    return v;
+  }
+  // Unknown keys are errors (a misspelt key must never be silently ignored).
+  void finish() const {
+    for (const auto& [k, v] : t_) {
+      const std::string key(k.str());
+      if (!used_.count(key)) fail(&v, key, "unknown key");
+    }
+  }
+  int line() const { return self_ ? static_cast<int>(self_->source().begin.line) : 0; }
+
+ private:
+  const toml::table& t_;
+  std::string prefix_;
+  const std::string& file_;
+  const toml::node* self_;
+  std::set<std::string> used_;
+};
+
+const toml::table& subtable(Reader& root, const toml::table& top, const std::string& key, bool required,
+                            const toml::table& empty) {
+  const toml::node* n = root.node(key);
+  if (!n) {
+    if (required) root.fail(nullptr, key, "missing required table [" + key + "]");
+    return empty;
+  }
+  if (!n->is_table()) root.fail(n, key, "expected a table [" + key + "], got " + describe(*n));
+  (void)top;
+  return *n->as_table();
+}
+
+// Arrays of tables ([[phase]], [[fluid]], [[wall]]).
+std::vector<const toml::table*> table_array(Reader& root, const std::string& key) {
+  std::vector<const toml::table*> out;
+  const toml::node* n = root.node(key);
+  if (!n) return out;
+  const toml::array* a = n->as_array();
+  if (!a) root.fail(n, key, "expected an array of tables [[" + key + "]], got " + describe(*n));
+  for (const auto& e : *a) {
+    if (!e.is_table()) root.fail(&e, key, "expected tables [[" + key + "]], got " + describe(e));
+    out.push_back(e.as_table());
+  }
+  return out;
+}
+
+void apply_override(toml::table& root, const std::string& item) {
+  const auto eq = item.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw CaseError("--set " + item + ": expected dotted.key=value");
+  const std::string path = item.substr(0, eq);
+  toml::table snippet;
+  try {
+    snippet = toml::parse("v = " + item.substr(eq + 1), std::string("--set ") + path);
+  } catch (const toml::parse_error& e) {
+    throw CaseError("--set " + item + ": the value is not valid TOML: " + std::string(e.description()));
+  }
+  toml::table* t = &root;
+  std::string::size_type start = 0;
+  for (;;) {
+    const auto dot = path.find('.', start);
+    const std::string part = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (dot == std::string::npos) {
+      t->insert_or_assign(part, *snippet.get("v"));
+      return;
+    }
+    toml::node* next = t->get(part);
+    if (!next) {
+      t->insert(part, toml::table{});
+      next = t->get(part);
+    }
+    if (!next->is_table()) throw CaseError("--set " + item + ": '" + part + "' is not a table");
+    t = next->as_table();
+    start = dot + 1;
+  }
+}
+
+double polyline_length(const std::vector<Vec>& pts, bool closed) {
+  double L = 0;
+  for (std::size_t k = 0; k + 1 < pts.size(); ++k) L += norm(pts[k + 1] - pts[k]);
+  if (closed && pts.size() > 2) L += norm(pts.front() - pts.back());
+  return L;
+}
+
+Config build_config(const toml::table& top, const std::string& file) {
+  Config cfg;
+  cfg.source_file = file;
+  const toml::table empty;
+  Reader root(top, "", file, nullptr);
+
+  {  // [run]
+    Reader r(subtable(root, top, "run", true, empty), "run", file, top.get("run"));
+    cfg.name = r.string("name", "case");
+    cfg.end_time = r.number("end_time", std::nullopt, 0.0, 1e9, true);
+    cfg.output_interval = r.number("output_interval", std::nullopt, 0.0, 1e9, true);
+    cfg.series_interval = r.number("series_interval", cfg.output_interval / 10, 0.0, 1e9, true);
+    cfg.checkpoint_interval = r.number("checkpoint_interval", 0.0, 0.0, 1e9);
+    cfg.max_particles = static_cast<std::size_t>(r.integer("max_particles", 20'000'000, 1, 2'000'000'000));
+    r.finish();
+  }
+  {  // [domain]
+    Reader r(subtable(root, top, "domain", true, empty), "domain", file, top.get("domain"));
+    cfg.domain.min = r.vec("min", std::nullopt);
+    cfg.domain.max = r.vec("max", std::nullopt);
+    cfg.periodic_x = r.boolean("periodic_x", false);
+    for (int k = 0; k < kDim; ++k)
+      if (!(cfg.domain.max[k] > cfg.domain.min[k])) r.fail(r.node("max"), "max", "expected max > min in every direction");
+    r.finish();
+  }
+  {  // [physics]
+    Reader r(subtable(root, top, "physics", false, empty), "physics", file, top.get("physics"));
+    cfg.gravity = r.vec("gravity", Vec{{0.0, -9.81}});
+    cfg.body_force = r.vec("body_force", Vec{});
+    r.finish();
+  }
+  {  // [numerics]
+    Reader r(subtable(root, top, "numerics", true, empty), "numerics", file, top.get("numerics"));
+    cfg.dx = r.number("dx", std::nullopt, 0.0, 1e6, true);
+    cfg.h_factor = r.number("h_factor", 1.3, 0.9, 3.0);
+    cfg.kernel = r.choice<KernelType>("kernel", KernelType::CubicSpline,
+                                      {{"cubic_spline", KernelType::CubicSpline}, {"wendland_c2", KernelType::WendlandC2}});
+    cfg.cfl = r.number("cfl", 0.2, 0.0, 1.0, true);
+    cfg.sound_speed = r.number("sound_speed", 0.0, 0.0, 1e6);
+    cfg.sound_coef = r.number("sound_coef", 10.0, 0.0, 1e3, true);
+    cfg.h_swl = r.number("h_swl", 0.0, 0.0, 1e6);
+    cfg.continuity = r.choice<ContinuityForm>("continuity", ContinuityForm::Grenier,
+                                             {{"grenier", ContinuityForm::Grenier}, {"classic", ContinuityForm::Classic}});
+    cfg.sps = r.boolean("sps", false);
+    cfg.artificial_alpha = r.number("artificial_viscosity", 0.0, 0.0, 10.0);
+    cfg.diffusion = r.choice<DensityDiffusion>("density_diffusion", DensityDiffusion::None,
+        {{"none", DensityDiffusion::None}, {"molteni", DensityDiffusion::MolteniColagrossi},
+         {"fourtakas", DensityDiffusion::Fourtakas}});
+    cfg.diffusion_delta = r.number("density_diffusion_delta", 0.1, 0.0, 1.0);
+    cfg.xsph = r.number("xsph", 0.0, 0.0, 1.0);
+    cfg.interface_k = r.number("interface_k", 0.08, 0.0, 1.0);
+    cfg.hydrostatic_init = r.boolean("hydrostatic_init", true);
+    cfg.gradient_correction = r.boolean("gradient_correction", false);
+    r.finish();
+  }
+  {  // [boundary]
+    Reader r(subtable(root, top, "boundary", false, empty), "boundary", file, top.get("boundary"));
+    cfg.boundary = r.choice<BoundaryMethod>("method", BoundaryMethod::Repulsive,
+                                            {{"repulsive", BoundaryMethod::Repulsive}, {"dynamic", BoundaryMethod::Dynamic}});
+    if (r.has("still_water_level")) cfg.swl = r.number("still_water_level", 0.0);
+    cfg.still_depth = r.number("still_depth", 0.0, 0.0);
+    cfg.refined_a = r.boolean("refined_coefficient", false);
+    cfg.epsilon_u_factor = r.number("epsilon_u_factor", 20.0, 0.0, 1e3);
+    cfg.no_slip = r.boolean("no_slip", true);
+    r.finish();
+  }
+  {  // [checks]
+    Reader r(subtable(root, top, "checks", false, empty), "checks", file, top.get("checks"));
+    cfg.dt_min = r.number("dt_min", 1e-9, 0.0, 1.0);
+    cfg.density_band = r.number("density_band", 0.2, 0.0, 10.0, true);
+    cfg.max_escape_fraction = r.number("max_escape_fraction", 0.01, 0.0, 1.0);
+    r.finish();
+  }
+  {  // [analysis]
+    Reader r(subtable(root, top, "analysis", false, empty), "analysis", file, top.get("analysis"));
+    cfg.front_threshold_neighbours = r.number("front_min_neighbours", 3.0, 0.0, 100.0);
+    cfg.bed_speed_threshold = r.number("bed_speed_threshold", 0.2, 0.0, 100.0);
+    r.finish();
+  }
+
+  std::map<std::string, int> phase_index;
+  for (const toml::table* t : table_array(root, "phase")) {
+    Reader r(*t, "phase", file, t);
+    PhaseConfig p;
+    p.name = r.string("name", std::nullopt);
+    if (phase_index.count(p.name)) r.fail(r.node("name"), "name", "phase \"" + p.name + "\" is defined twice");
+    p.rheology = r.choice<Rheology>("rheology", Rheology::Newtonian,
+                                    {{"newtonian", Rheology::Newtonian}, {"hbp", Rheology::HBP}});
+    p.rho0 = r.number("rho0", std::nullopt, 0.0, 1e5, true);
+    p.nu = r.number("nu", 1e-6, 0.0, 1e6);
+    if (p.rheology == Rheology::HBP) {
+      p.mu0 = r.number("mu0", 0.0, 0.0, 1e9);
+      p.n = r.number("n", 1.0, 0.0, 5.0, true);
+      p.m = r.number("m", 100.0, 0.0, 1e9, true);
+      p.phi_deg = r.number("friction_angle", 0.0, 0.0, 89.0);
+      p.cohesion = r.number("cohesion", 0.0, 0.0, 1e9);
+      p.tau_y = r.number("yield_stress", 0.0, 0.0, 1e9);
+      p.shear_rate_min = r.number("shear_rate_min", 1e-6, 0.0, 1e6, true);
+      p.eta_max = r.number("eta_max", 1e30, 0.0, 1e30, true);
+      p.yield_pressure = r.choice<YieldPressure>("yield_pressure", YieldPressure::MinusBackground,
+          {{"effective", YieldPressure::MinusBackground}, {"total", YieldPressure::Total}});
+      p.frozen = r.boolean("frozen", false);
+    }
+    r.finish();
+    phase_index[p.name] = static_cast<int>(cfg.phases.size());
+    cfg.phases.push_back(p);
+  }
+  if (cfg.phases.empty()) root.fail(nullptr, "phase", "missing: at least one [[phase]] table is required");
+  if (cfg.phases.size() > 250) root.fail(top.get("phase"), "phase", "at most 250 phases");
+
+  for (const toml::table* t : table_array(root, "fluid")) {
+    Reader r(*t, "fluid", file, t);
+    BlockConfig b;
+    b.line = r.line();
+    b.phase = r.string("phase", std::nullopt);
+    if (!phase_index.count(b.phase)) r.fail(r.node("phase"), "phase", "no [[phase]] is named \"" + b.phase + "\"");
+    b.phase_index = phase_index[b.phase];
+    b.min = r.vec("min", std::nullopt);
+    b.max = r.vec("max", std::nullopt);
+    b.velocity = r.vec("velocity", Vec{});
+    for (int k = 0; k < kDim; ++k)
+      if (!(b.max[k] - b.min[k] >= cfg.dx))
+        r.fail(r.node("max"), "max", "expected a block at least dx wide in every direction (max - min >= dx)");
+    if (!cfg.domain.contains(b.min) || !cfg.domain.contains(b.max))
+      r.fail(r.node("min"), "min", "the block lies (partly) outside the [domain] box");
+    r.finish();
+    cfg.blocks.push_back(b);
+  }
+  if (cfg.blocks.empty()) root.fail(nullptr, "fluid", "missing: at least one [[fluid]] block is required");
+  for (std::size_t a = 0; a < cfg.blocks.size(); ++a)
+    for (std::size_t b = a + 1; b < cfg.blocks.size(); ++b) {
+      const auto &A = cfg.blocks[a], &B = cfg.blocks[b];
+      bool overlap = true;
+      for (int k = 0; k < kDim; ++k)
+        overlap = overlap && (std::min(A.max[k], B.max[k]) - std::max(A.min[k], B.min[k]) > 0.5 * cfg.dx);
+      if (overlap)
+        throw CaseError(file + ":" + std::to_string(B.line) + ": key 'fluid': this block overlaps the block of line " +
+                        std::to_string(A.line) + " (blocks must not share particles)");
+    }
+
+  for (const toml::table* t : table_array(root, "wall")) {
+    Reader r(*t, "wall", file, t);
+    WallConfig w;
+    w.line = r.line();
+    const toml::node* pn = r.node("points");
+    if (!pn) r.fail(nullptr, "points", "missing required key (expected an array of [x, z] points)");
+    const toml::array* pa = pn->as_array();
+    if (!pa || pa->size() < 2) r.fail(pn, "points", "expected an array of at least two [x, z] points");
+    for (const auto& e : *pa) w.points.push_back(r.as_vec(&e, "points"));
+    for (std::size_t k = 0; k + 1 < w.points.size(); ++k)
+      if (norm(w.points[k + 1] - w.points[k]) <= 0) r.fail(pn, "points", "two consecutive points coincide");
+    for (const auto& p : w.points)
+      if (!cfg.domain.contains(p)) r.fail(pn, "points", "a wall point lies outside the [domain] box");
+    w.closed = r.boolean("closed", false);
+    w.layers = static_cast<int>(r.integer("layers", 1, 1, 10));
+    w.spacing = r.number("spacing", cfg.dx, 0.0, 1e6, true);
+    w.velocity = r.vec("velocity", Vec{});
+    w.start_time = r.number("start_time", 0.0, 0.0);
+    w.stop_time = r.number("stop_time", HUGE_VAL, 0.0, HUGE_VAL);
+    w.moving = norm(w.velocity) > 0;
+    r.finish();
+    cfg.walls.push_back(w);
+  }
+  root.finish();
+
+  // Cross-key checks.
+  if (cfg.periodic_x && (cfg.domain.max[0] - cfg.domain.min[0]) < 3 * cfg.support())
+    throw CaseError(file + ": key 'domain.periodic_x': the domain must be at least 3 kernel supports (6h) wide");
+  const std::size_t n = estimate_particles(cfg);
+  if (n > cfg.max_particles)
+    throw CaseError(file + ": key 'numerics.dx': the case would create about " + std::to_string(n) +
+                    " particles, more than run.max_particles = " + std::to_string(cfg.max_particles) +
+                    " (about " + std::to_string(n / 1'000'000 * 500) + " MB); raise dx or max_particles");
+  return cfg;
+}
+
+}  // namespace
+
+std::size_t estimate_particles(const Config& cfg) {
+  double n = 0;
+  for (const auto& b : cfg.blocks) {
+    double cells = 1;
+    for (int k = 0; k < kDim; ++k) cells *= std::floor((b.max[k] - b.min[k]) / cfg.dx + 1e-9);
+    n += cells;
+  }
+  for (const auto& w : cfg.walls) n += (polyline_length(w.points, w.closed) / w.spacing + 2) * w.layers;
+  return n > 4e18 ? static_cast<std::size_t>(4e18) : static_cast<std::size_t>(n);
+}
+
+Config parse_case(const std::string& text, const std::string& source_name, const std::vector<std::string>& overrides) {
+  toml::table top;
+  try {
+    top = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    throw CaseError(source_name + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
+                    std::string(e.description()));
+  }
+  for (const auto& o : overrides) apply_override(top, o);
+  return build_config(top, source_name);
+}
+
+Config load_case(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CaseError(path + ": cannot open the case file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return parse_case(ss.str(), path, overrides);
+}
+
+std::string to_toml(const Config& c) {
+  auto vec = [](const Vec& v) { toml::array a; for (int k = 0; k < kDim; ++k) a.push_back(v[k]); return a; };
+  toml::table t;
+  t.insert("run", toml::table{{"name", c.name}, {"end_time", c.end_time}, {"output_interval", c.output_interval},
+                               {"series_interval", c.series_interval}, {"checkpoint_interval", c.checkpoint_interval},
+                               {"max_particles", static_cast<long long>(c.max_particles)}});
+  t.insert("domain", toml::table{{"min", vec(c.domain.min)}, {"max", vec(c.domain.max)}, {"periodic_x", c.periodic_x}});
+  t.insert("physics", toml::table{{"gravity", vec(c.gravity)}, {"body_force", vec(c.body_force)}});
+  const char* diff = c.diffusion == DensityDiffusion::None ? "none"
+                     : c.diffusion == DensityDiffusion::MolteniColagrossi ? "molteni" : "fourtakas";
+  t.insert("numerics", toml::table{{"dx", c.dx}, {"h_factor", c.h_factor}, {"kernel", to_string(c.kernel)},
+                                    {"cfl", c.cfl}, {"sound_speed", c.sound_speed}, {"sound_coef", c.sound_coef},
+                                    {"h_swl", c.h_swl},
+                                    {"continuity", c.continuity == ContinuityForm::Grenier ? "grenier" : "classic"},
+                                    {"sps", c.sps}, {"artificial_viscosity", c.artificial_alpha},
+                                    {"density_diffusion", diff}, {"density_diffusion_delta", c.diffusion_delta},
+                                    {"xsph", c.xsph}, {"interface_k", c.interface_k},
+                                    {"hydrostatic_init", c.hydrostatic_init},
+                                    {"gradient_correction", c.gradient_correction}});
+  toml::table b{{"method", c.boundary == BoundaryMethod::Repulsive ? "repulsive" : "dynamic"},
+                {"still_depth", c.still_depth}, {"refined_coefficient", c.refined_a},
+                {"epsilon_u_factor", c.epsilon_u_factor}, {"no_slip", c.no_slip}};
+  if (!std::isnan(c.swl)) b.insert("still_water_level", c.swl);
+  t.insert("boundary", b);
+  t.insert("checks", toml::table{{"dt_min", c.dt_min}, {"density_band", c.density_band},
+                                  {"max_escape_fraction", c.max_escape_fraction}});
+  t.insert("analysis", toml::table{{"front_min_neighbours", c.front_threshold_neighbours},
+                                    {"bed_speed_threshold", c.bed_speed_threshold}});
+  toml::array phases;
+  for (const auto& p : c.phases) {
+    toml::table pt{{"name", p.name}, {"rheology", p.rheology == Rheology::HBP ? "hbp" : "newtonian"},
+                   {"rho0", p.rho0}, {"nu", p.nu}};
+    if (p.rheology == Rheology::HBP) {
+      pt.insert("mu0", p.mu0); pt.insert("n", p.n); pt.insert("m", p.m);
+      pt.insert("friction_angle", p.phi_deg); pt.insert("cohesion", p.cohesion); pt.insert("yield_stress", p.tau_y);
+      pt.insert("shear_rate_min", p.shear_rate_min); pt.insert("eta_max", p.eta_max);
+      pt.insert("yield_pressure", p.yield_pressure == YieldPressure::Total ? "total" : "effective");
+      pt.insert("frozen", p.frozen);
+    }
+    phases.push_back(pt);
+  }
+  t.insert("phase", phases);
+  toml::array blocks;
+  for (const auto& bl : c.blocks)
+    blocks.push_back(toml::table{{"phase", bl.phase}, {"min", vec(bl.min)}, {"max", vec(bl.max)}, {"velocity", vec(bl.velocity)}});
+  t.insert("fluid", blocks);
+  toml::array walls;
+  for (const auto& w : c.walls) {
+    toml::array pts;
+    for (const auto& p : w.points) pts.push_back(vec(p));
+    toml::table wt{{"points", pts}, {"closed", w.closed}, {"layers", w.layers}, {"spacing", w.spacing},
+                   {"velocity", vec(w.velocity)}, {"start_time", w.start_time}};
+    if (std::isfinite(w.stop_time)) wt.insert("stop_time", w.stop_time);
+    walls.push_back(wt);
+  }
+  t.insert("wall", walls);
+  std::ostringstream os;
+  os << "# Resolved configuration written by sedsph " SEDSPH_VERSION " (every default applied)\n" << t << "\n";
+  return os.str();
+}
+
+}  // namespace sedsph

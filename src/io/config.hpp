@@ -1,0 +1,109 @@
+// The resolved configuration of a run: every option with its default already applied.
+// Options are resolved here once (STYLE.md §9); docs/CASEFILE.md documents every key.
+#pragma once
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/kernel.hpp"
+#include "core/neighbour_grid.hpp"
+
+namespace sedsph {
+
+enum class ContinuityForm { Grenier, Classic };
+enum class BoundaryMethod { Repulsive, Dynamic };
+enum class DensityDiffusion { None, MolteniColagrossi, Fourtakas };
+enum class Rheology { Newtonian, HBP };
+enum class YieldPressure { Total, MinusBackground };
+
+struct PhaseConfig {
+  std::string name;
+  Rheology rheology = Rheology::Newtonian;
+  double rho0 = 1000.0;         // kg/m^3
+  double nu = 1e-6;             // m^2/s, Newtonian kinematic viscosity (and HBP's pair with water)
+  // HBP (MODEL.md §5)
+  double mu0 = 0.0;             // Pa s^n, consistency
+  double n = 1.0;               // flow index
+  double m = 100.0;             // s, Papanastasiou growth parameter
+  double phi_deg = 0.0;         // internal friction angle
+  double cohesion = 0.0;        // Pa
+  double tau_y = 0.0;           // Pa, constant yield stress added to Mohr-Coulomb (Bingham tests)
+  double shear_rate_min = 1e-6; // 1/s, floor on |gamma_dot|
+  double eta_max = 1e30;        // Pa s, viscosity cap
+  YieldPressure yield_pressure = YieldPressure::MinusBackground;
+  bool frozen = false;          // rigid phase (fixed-bed limit)
+  bool is_sediment() const { return rheology == Rheology::HBP; }
+};
+
+struct BlockConfig {
+  std::string phase;
+  int phase_index = 0;
+  Vec min, max, velocity;
+  int line = 0;  // source line, for diagnostics
+};
+
+struct WallConfig {
+  std::vector<Vec> points;
+  int layers = 1;
+  double spacing = 0;           // 0 -> dx
+  Vec velocity;                 // prescribed velocity of a moving wall (gate)
+  double start_time = 0, stop_time = std::numeric_limits<double>::infinity();
+  bool moving = false;
+  bool closed = false;
+  int line = 0;
+};
+
+struct Config {
+  std::string source_file;
+  std::string name = "case";
+  // [run]
+  double end_time = 1.0, output_interval = 0.1, series_interval = 0;  // 0 -> output_interval/10
+  double checkpoint_interval = 0;  // 0 -> off, else seconds of simulated time
+  std::size_t max_particles = 20'000'000;
+  // [domain]
+  Box domain{};
+  bool periodic_x = false;
+  // [physics]
+  Vec gravity{{0.0, -9.81}};
+  Vec body_force{};             // extra acceleration on fluid particles (m/s^2)
+  // [numerics]
+  double dx = 0.01, h_factor = 1.3;
+  KernelType kernel = KernelType::CubicSpline;
+  double cfl = 0.2;
+  double sound_speed = 0;       // m/s; 0 -> sound_coef*sqrt(g*h_swl)
+  double sound_coef = 10;
+  double h_swl = 0;             // m; 0 -> tallest fluid block
+  ContinuityForm continuity = ContinuityForm::Grenier;
+  bool sps = false;
+  double artificial_alpha = 0;  // Monaghan artificial viscosity; 0 -> off
+  DensityDiffusion diffusion = DensityDiffusion::None;
+  double diffusion_delta = 0.1;
+  double xsph = 0;              // XSPH epsilon; 0 -> off
+  double interface_k = 0.08;    // R_ij (P-11)
+  bool hydrostatic_init = true;
+  bool gradient_correction = false;  // renormalised velocity gradient (Bonet & Lok 1999)
+  // [boundary]
+  BoundaryMethod boundary = BoundaryMethod::Repulsive;
+  double swl = std::numeric_limits<double>::quiet_NaN();  // still-water level for eps(z); NaN -> eps(z)=1
+  double still_depth = 0;
+  bool refined_a = false;       // SPHysics2D's refined repulsion coefficient
+  double epsilon_u_factor = 20; // the guide's 20 (SPHysics2D's code: 40)
+  bool no_slip = true;          // boundary particles in the viscous sum (Morris extrapolation)
+  // [checks]
+  double dt_min = 1e-9;
+  double density_band = 0.2;    // |rho/rho0 - 1| above this stops the run
+  double max_escape_fraction = 0.01;
+  // [analysis]
+  double front_threshold_neighbours = 3;  // a front particle needs this many fluid neighbours
+  double bed_speed_threshold = 0.2;       // m/s, motionless sediment
+
+  std::vector<PhaseConfig> phases;
+  std::vector<BlockConfig> blocks;
+  std::vector<WallConfig> walls;
+
+  double h() const { return h_factor * dx; }
+  double support() const { return 2.0 * h(); }
+  double g() const { return norm(gravity); }
+};
+
+}  // namespace sedsph

@@ -1,0 +1,24 @@
+// Tait equation of state, one per phase (MODEL.md §7, P-22..P-24):
+//   P = B((rho/rho0)^gamma - 1) + P_background,  B = c0^2 rho0 / gamma,  gamma = 7.
+#pragma once
+#include <cmath>
+
+namespace sedsph {
+
+struct TaitEOS {
+  double rho0 = 1000, c0 = 10, gamma = 7, B = 0;
+  TaitEOS() = default;
+  TaitEOS(double rho0_, double c0_) : rho0(rho0_), c0(c0_), B(c0_ * c0_ * rho0_ / 7.0) {}
+  double pressure(double rho, double p_background = 0) const {
+    const double r = rho / rho0, r2 = r * r, r3 = r2 * r;
+    return B * (r3 * r3 * r - 1.0) + p_background;  // gamma = 7, no pow() in the hot loop
+  }
+  // Sound speed c = c0 (rho/rho0)^((gamma-1)/2).
+  double sound_speed(double rho) const { const double r = rho / rho0; return c0 * r * r * r; }
+  // Inverse: the density that gives pressure p above the background.
+  double density(double p_minus_background) const {
+    return rho0 * std::pow(1.0 + p_minus_background / B, 1.0 / gamma);
+  }
+};
+
+}  // namespace sedsph

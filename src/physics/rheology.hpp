@@ -1,0 +1,46 @@
+// Sediment rheology as small pure functions (MODEL.md §5 and §6).
+#pragma once
+#include <algorithm>
+#include <cmath>
+
+#include "core/vec.hpp"
+
+namespace sedsph::rheology {
+
+// |gamma_dot| = sqrt(1/2 gamma_ab gamma_ab) with gamma_ab = du_a/dx_b + du_b/dx_a (P-15, P-16).
+inline double shear_rate(const Tensor2& g) {
+  const double gxx = 2 * g.xx, gzz = 2 * g.zz, gxz = g.xz + g.zx;
+  return std::sqrt(0.5 * (gxx * gxx + gzz * gzz + 2 * gxz * gxz));
+}
+
+// Mohr-Coulomb yield stress (P-17): tau_y = max(p', 0) sin(phi) + c cos(phi).
+inline double mohr_coulomb(double p_eff, double sin_phi, double cos_phi, double cohesion) {
+  return std::max(p_eff, 0.0) * sin_phi + cohesion * cos_phi;
+}
+
+struct HBPParams {
+  double mu0 = 0, n = 1, m = 100, shear_rate_min = 1e-6, eta_max = 1e30;
+};
+
+// HBP effective viscosity, Zhu, Kim & De Kee 2005 regularisation (P-18):
+//   eta = mu0 |g|^(n-1) + (tau_y/|g|)(1 - exp(-m|g|)), |g| floored at shear_rate_min, eta capped.
+inline double hbp_viscosity(double shear, double tau_y, const HBPParams& p) {
+  const double g = std::max(shear, p.shear_rate_min);
+  const double power = p.n == 1.0 ? p.mu0 : p.mu0 * std::pow(g, p.n - 1.0);
+  // -expm1(-x)/g keeps the yield part accurate (-> tau_y m) when m g is tiny.
+  const double yield = tau_y * (-std::expm1(-p.m * g)) / g;
+  return std::min(power + yield, p.eta_max);
+}
+
+// Harmonic mean of two viscosities (P-19): 2 a b / (a + b); dominated by the smaller one.
+inline double harmonic_mean(double a, double b) {
+  const double s = a + b;
+  return s > 0 ? 2.0 * a * b / s : 0.0;
+}
+
+// Owen's mixture viscosity at the water-sediment interface (P-20), as MODEL.md §6 states it.
+inline double owen_mixture_nu(double nu_water, double conc, double rho_s, double rho_w) {
+  return nu_water / (1.0 + conc * rho_s / rho_w);
+}
+
+}  // namespace sedsph::rheology

@@ -1,0 +1,280 @@
+// Rates of change: the two neighbour passes of one evaluation.
+//  pass 1 (GradientPass): velocity gradient -> |gamma_dot|, HBP viscosity, yield stress, SPS
+//          stress, sediment concentration C (MODEL.md §4-§6);
+//  pass 2 (ForcePass): momentum (P-10) and continuity (P-9), boundary forces, time-step data.
+#include <algorithm>
+#include <cmath>
+
+#include "core/pair_loop.hpp"
+#include "physics/pair_terms.hpp"
+#include "physics/rheology.hpp"
+#include "solver/simulation.hpp"
+
+namespace sedsph {
+
+namespace {
+
+struct PhaseData {
+  bool sediment = false, frozen = false;
+  double rho0 = 1000, nu = 1e-6, sin_phi = 0, cos_phi = 1, cohesion = 0, tau_y = 0;
+  bool yield_total = false;
+  rheology::HBPParams hbp;
+};
+
+std::vector<PhaseData> phase_data(const Config& cfg) {
+  std::vector<PhaseData> out;
+  for (const auto& p : cfg.phases) {
+    PhaseData d;
+    d.sediment = p.is_sediment();
+    d.frozen = p.frozen;
+    d.rho0 = p.rho0;
+    d.nu = p.nu;
+    const double phi = p.phi_deg * M_PI / 180.0;
+    d.sin_phi = std::sin(phi); d.cos_phi = std::cos(phi);
+    d.cohesion = p.cohesion; d.tau_y = p.tau_y;
+    d.yield_total = p.yield_pressure == YieldPressure::Total;
+    d.hbp = {p.mu0, p.n, p.m, p.shear_rate_min, p.eta_max};
+    out.push_back(d);
+  }
+  return out;
+}
+
+template <class K>
+struct GradientPass {
+  const Particles& p;
+  const K& kernel;
+  const std::vector<PhaseData>& phases;
+  const SPSModel& sps;
+  bool use_sps;
+  bool correct;  // renormalise with M = -sum V_j r_ij (x) grad W (exact for linear fields)
+  Particles& out;
+
+  struct Acc { Tensor2 G, M; double wsum = 0, wsed = 0; };
+  bool wants(std::size_t i) const { return p.kind[i] == Kind::Fluid; }
+  Acc begin(std::size_t) const { return {}; }
+  void pair(std::size_t i, std::size_t j, const Vec& rij, double r2, Acc& a) const {
+    if (p.kind[j] != Kind::Fluid) return;
+    const double r = std::sqrt(r2);
+    const double F = kernel.grad_factor(r);
+    const double V = p.mass[j] / p.rho[j];
+    const Vec du = p.vel[j] - p.vel[i];  // MODEL.md §5: sum V_j (u_j - u_i) d_b W
+    a.G.xx += V * du[0] * rij[0] * F; a.G.xz += V * du[0] * rij[1] * F;
+    a.G.zx += V * du[1] * rij[0] * F; a.G.zz += V * du[1] * rij[1] * F;
+    if (correct) {
+      a.M.xx -= V * rij[0] * rij[0] * F; a.M.xz -= V * rij[0] * rij[1] * F;
+      a.M.zx -= V * rij[1] * rij[0] * F; a.M.zz -= V * rij[1] * rij[1] * F;
+    }
+    const double W = kernel.W(r);
+    a.wsum += W;
+    if (phases[p.phase[j]].sediment) a.wsed += W;
+  }
+  void end(std::size_t i, Acc& a) const {
+    const PhaseData& ph = phases[p.phase[i]];
+    if (correct) {  // G <- G M^-1 where the inverse exists (not near free surfaces)
+      const double det = a.M.xx * a.M.zz - a.M.xz * a.M.zx;
+      if (std::fabs(det) > 0.1) {
+        const Tensor2 Mi{a.M.zz / det, -a.M.xz / det, -a.M.zx / det, a.M.xx / det};
+        const Tensor2 G = a.G;
+        a.G.xx = G.xx * Mi.xx + G.xz * Mi.zx; a.G.xz = G.xx * Mi.xz + G.xz * Mi.zz;
+        a.G.zx = G.zx * Mi.xx + G.zz * Mi.zx; a.G.zz = G.zx * Mi.xz + G.zz * Mi.zz;
+      }
+    }
+    out.conc[i] = a.wsum > 0 ? a.wsed / a.wsum : (ph.sediment ? 1.0 : 0.0);  // P-21
+    const double shear = rheology::shear_rate(a.G);
+    out.shear_rate[i] = shear;
+    if (ph.sediment) {
+      const double p_eff = ph.yield_total ? out.press[i] : out.press[i] - p.p_background[i];
+      const double ty = rheology::mohr_coulomb(p_eff, ph.sin_phi, ph.cos_phi, ph.cohesion) + ph.tau_y;
+      out.tau_y[i] = ty;
+      out.eta[i] = rheology::hbp_viscosity(shear, ty, ph.hbp);
+      out.sps[i] = {};
+    } else {
+      out.tau_y[i] = 0;
+      out.eta[i] = ph.nu * p.rho[i];
+      out.sps[i] = use_sps ? sps.stress_over_rho(a.G) : SymTensor{};
+    }
+  }
+};
+
+template <class K>
+struct ForcePass {
+  const Particles& p;
+  const K& kernel;
+  const std::vector<PhaseData>& phases;
+  const Config& cfg;
+  const RepulsiveWall& wall;
+  const std::vector<TaitEOS>& eos;
+  Particles& out;
+  std::vector<double>& sigma;
+  std::vector<double>& nu_max;
+  double h, eta2, delta_h_c0;
+  bool dynamic_bc;
+
+  struct Acc { Vec a; double drho = 0; Vec xsph; double sigma = 0, nu = 0; };
+  bool wants(std::size_t i) const { return p.kind[i] == Kind::Fluid || dynamic_bc; }
+  Acc begin(std::size_t) const { return {}; }
+
+  double continuity(std::size_t i, std::size_t j, double ur, double F) const {
+    return cfg.continuity == ContinuityForm::Grenier ? pair::continuity_grenier(p.rho[i], p.mass[j], p.rho[j], ur, F)
+                                                     : pair::continuity_classic(p.mass[j], ur, F);
+  }
+
+  void pair(std::size_t i, std::size_t j, const Vec& rij, double r2, Acc& a) const {
+    const bool fi = p.kind[i] == Kind::Fluid, fj = p.kind[j] == Kind::Fluid;
+    const double r = std::sqrt(r2);
+    const double F = kernel.grad_factor(r);
+    if (!fi) {  // dynamic boundary particle: continuity from its fluid neighbours only
+      if (fj) a.drho += continuity(i, j, dot(p.vel[i] - p.vel[j], rij), F);
+      return;
+    }
+    const PhaseData& pi = phases[p.phase[i]];
+    if (fj) {
+      const PhaseData& pj = phases[p.phase[j]];
+      const Vec uij = p.vel[i] - p.vel[j];
+      const double ur = dot(uij, rij);
+      const double rhoi = p.rho[i], rhoj = p.rho[j];
+      const bool interface = p.phase[i] != p.phase[j];
+      // pressure (P-10) with the interface term (P-11) between different phases
+      const double R = interface ? pair::interface_term(cfg.interface_k, pi.rho0, pj.rho0, out.press[i], out.press[j], rhoi, rhoj) : 0.0;
+      double fr = pair::pressure_factor(p.mass[j], out.press[i] / (rhoi * rhoi), out.press[j] / (rhoj * rhoj), R, F);
+      // pair viscosity (MODEL.md §6)
+      double nu_ij;
+      if (pi.sediment && pj.sediment) nu_ij = rheology::harmonic_mean(out.eta[i], out.eta[j]) / (0.5 * (rhoi + rhoj));
+      else if (!pi.sediment && !pj.sediment) nu_ij = 0.5 * (pi.nu + pj.nu);
+      else {
+        const PhaseData& w = pi.sediment ? pj : pi;
+        const PhaseData& s = pi.sediment ? pi : pj;
+        nu_ij = rheology::owen_mixture_nu(w.nu, 0.5 * (out.conc[i] + out.conc[j]), s.rho0, w.rho0);
+      }
+      a.a += uij * pair::laminar_factor(p.mass[j], nu_ij, rhoi, rhoj, r2, F, eta2);
+      a.nu = std::max(a.nu, nu_ij);
+      if (cfg.artificial_alpha > 0) {
+        const double cij = 0.5 * (eos[p.phase[i]].sound_speed(rhoi) + eos[p.phase[j]].sound_speed(rhoj));
+        fr += pair::artificial_factor(p.mass[j], cfg.artificial_alpha, h, cij, 0.5 * (rhoi + rhoj), ur, r2, F, eta2);
+      }
+      a.a += rij * fr;
+      if (cfg.sps && !pi.sediment && !pj.sediment) {  // SPS stress (P-8)
+        const SymTensor& ti = out.sps[i];
+        const SymTensor& tj = out.sps[j];
+        const SymTensor t{ti.xx / rhoi + tj.xx / rhoj, ti.xz / rhoi + tj.xz / rhoj, ti.zz / rhoi + tj.zz / rhoj};
+        a.a += t.dot(rij) * (p.mass[j] * F);
+      }
+      a.drho += continuity(i, j, ur, F);
+      if (cfg.diffusion != DensityDiffusion::None && !interface) {
+        double drho = rhoi - rhoj;
+        if (cfg.diffusion == DensityDiffusion::Fourtakas) {
+          const TaitEOS& e = eos[p.phase[i]];
+          drho -= e.rho0 * (std::pow(1.0 + e.rho0 * dot(cfg.gravity, rij) / e.B, 1.0 / e.gamma) - 1.0);
+        }
+        a.drho += pair::density_diffusion(delta_h_c0, p.mass[j] / rhoj, drho, r2, F, eta2);
+      }
+      if (cfg.xsph > 0) a.xsph += (p.vel[j] - p.vel[i]) * (p.mass[j] / (0.5 * (rhoi + rhoj)) * kernel.W(r));
+      a.sigma = std::max(a.sigma, std::fabs(ur) / (r2 + eta2));
+      return;
+    }
+    // fluid i, boundary j
+    const double nu_i = out.eta[i] / p.rho[i];
+    Vec uj = p.vel[j];
+    if (!dynamic_bc) {
+      if (p.layer[j] == 0) {  // repulsive force from the wall line (MODEL.md §8)
+        const Vec& n = p.normal[j];
+        const Vec t{{n[1], -n[0]}};
+        const double psi = dot(rij, n), xi = dot(rij, t);
+        const double uperp = dot(p.vel[i] - p.vel[j], n);
+        const double c_i = eos[p.phase[i]].sound_speed(p.rho[i]);
+        a.a += n * wall.magnitude(psi, xi, uperp, c_i, p.pos[i][1], p.spacing[j]);
+      }
+      if (cfg.no_slip) {
+        // Morris et al. (1997): the wall particle carries u_w + (u_w - u_i) d_j/d_i, so the
+        // velocity vanishes on the wall line itself.
+        const double di = dot(rij, p.normal[j]) - p.wall_dist[j];
+        const double dj = p.wall_dist[j];
+        const double ratio = di > 0 ? std::min(1.5, dj / std::max(di, 0.5 * cfg.dx)) : 1.5;
+        uj = p.vel[j] + (p.vel[j] - p.vel[i]) * ratio;
+      }
+    } else {  // dynamic boundary particle: pressure like a fluid particle
+      const double rhoi = p.rho[i], rhoj = p.rho[j];
+      double fr = pair::pressure_factor(p.mass[j], out.press[i] / (rhoi * rhoi), out.press[j] / (rhoj * rhoj), 0.0, F);
+      if (cfg.artificial_alpha > 0) {
+        const double cij = 0.5 * (eos[p.phase[i]].sound_speed(rhoi) + eos[0].sound_speed(rhoj));
+        fr += pair::artificial_factor(p.mass[j], cfg.artificial_alpha, h, cij, 0.5 * (rhoi + rhoj),
+                                      dot(p.vel[i] - p.vel[j], rij), r2, F, eta2);
+      }
+      a.a += rij * fr;
+      a.drho += continuity(i, j, dot(p.vel[i] - p.vel[j], rij), F);
+    }
+    if (cfg.no_slip) {
+      const Vec uij = p.vel[i] - uj;
+      a.a += uij * pair::laminar_factor(p.mass[j], nu_i, p.rho[i], p.rho[j], r2, F, eta2);
+      a.nu = std::max(a.nu, nu_i);
+    }
+    a.sigma = std::max(a.sigma, std::fabs(dot(p.vel[i] - p.vel[j], rij)) / (r2 + eta2));
+  }
+
+  void end(std::size_t i, Acc& a) const {
+    out.drho[i] = a.drho;
+    sigma[i] = a.sigma;
+    nu_max[i] = a.nu;
+    if (p.kind[i] != Kind::Fluid) { out.acc[i] = Vec{}; return; }
+    if (phases[p.phase[i]].frozen) {
+      out.acc[i] = Vec{};
+      out.xsph[i] = Vec{};
+      return;
+    }
+    out.acc[i] = a.a + cfg.gravity + cfg.body_force;
+    out.xsph[i] = a.xsph * cfg.xsph;
+  }
+};
+
+}  // namespace
+
+void Simulation::compute_rates(double /*t*/) {
+  Particles& p = p_;
+  const std::size_t n = p.size();
+  // pressure from the EOS
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool active = p.kind[i] == Kind::Fluid || cfg_.boundary == BoundaryMethod::Dynamic;
+    p.press[i] = active ? eos_[p.phase[i]].pressure(p.rho[i], p.p_background[i]) : 0.0;
+    if (p.kind[i] == Kind::Boundary && cfg_.boundary == BoundaryMethod::Dynamic)
+      p.press[i] = std::max(p.press[i], 0.0);  // DBC walls push, never pull
+  }
+  sigma_.resize(n);
+  nu_max_.resize(n);
+  const auto phases = phase_data(cfg_);
+  const double h = cfg_.h(), eta2 = 0.01 * h * h;
+  with_kernel(cfg_.kernel, h, [&](const auto& kernel) {
+    using K = std::decay_t<decltype(kernel)>;
+    if (need_gradient_) {
+      GradientPass<K> g{p, kernel, phases, sps_, cfg_.sps, cfg_.gradient_correction, p};
+      if (serial_) for_each_pair(SerialPolicy{}, grid_, p.pos, g);
+      else for_each_pair(OpenMPPolicy{}, grid_, p.pos, g);
+    } else {
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        p.eta[i] = cfg_.phases[p.phase[i]].nu * p.rho[i];
+        p.conc[i] = 0; p.shear_rate[i] = 0; p.tau_y[i] = 0; p.sps[i] = {};
+      }
+    }
+    ForcePass<K> f{p, kernel, phases, cfg_, wall_, eos_, p, sigma_, nu_max_, h, eta2,
+                   cfg_.diffusion_delta * h * c0_, cfg_.boundary == BoundaryMethod::Dynamic};
+    if (serial_) for_each_pair(SerialPolicy{}, grid_, p.pos, f);
+    else for_each_pair(OpenMPPolicy{}, grid_, p.pos, f);
+  });
+
+  // time-step bounds (MODEL.md §9)
+  double fmax = 0, cmax = 0, smax = 0, numax = 0;
+#pragma omp parallel for reduction(max : fmax, cmax, smax, numax) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.kind[i] != Kind::Fluid) continue;
+    fmax = std::max(fmax, norm(p.acc[i]));
+    cmax = std::max(cmax, eos_[p.phase[i]].sound_speed(p.rho[i]));
+    smax = std::max(smax, sigma_[i]);
+    numax = std::max(numax, nu_max_[i]);
+  }
+  bounds_.force = fmax > 0 ? std::sqrt(h / fmax) : HUGE_VAL;
+  bounds_.courant = h / (cmax + h * smax);
+  bounds_.viscous = numax > 0 ? 0.125 * h * h / numax : HUGE_VAL;
+}
+
+}  // namespace sedsph

@@ -1,0 +1,114 @@
+#include "solver/setup.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "io/case_file.hpp"
+
+namespace sedsph {
+
+double resolve_sound_speed(const Config& cfg) {
+  if (cfg.sound_speed > 0) return cfg.sound_speed;
+  double hswl = cfg.h_swl;
+  if (hswl <= 0) {
+    double zmin = HUGE_VAL, zmax = -HUGE_VAL;
+    for (const auto& b : cfg.blocks) { zmin = std::min(zmin, b.min[1]); zmax = std::max(zmax, b.max[1]); }
+    hswl = zmax - zmin;
+  }
+  const double c = cfg.sound_coef * std::sqrt(cfg.g() * hswl);
+  if (!(c > 0))
+    throw CaseError(cfg.source_file + ": key 'numerics.sound_speed': cannot derive the sound speed from gravity "
+                    "(g = 0): expected numerics.sound_speed > 0");
+  return c;
+}
+
+namespace {
+
+void add_wall(Particles& p, const WallConfig& w, std::uint16_t motion, double rho_ref, int dim) {
+  std::vector<Vec> pts = w.points;
+  if (w.closed) pts.push_back(pts.front());
+  // Sample each segment at a spacing that divides it exactly; vertices are shared.
+  std::vector<Vec> xs, ns;
+  const std::size_t nseg = pts.size() - 1;
+  auto seg_normal = [&](std::size_t s) {
+    const Vec t = (pts[s + 1] - pts[s]) * (1.0 / norm(pts[s + 1] - pts[s]));
+    return Vec{{-t[1], t[0]}};  // left of the direction of travel
+  };
+  for (std::size_t s = 0; s < nseg; ++s) {
+    const Vec a = pts[s], b = pts[s + 1];
+    const int n = std::max(1, static_cast<int>(std::lround(norm(b - a) / w.spacing)));
+    const Vec ns_ = seg_normal(s);
+    for (int k = 0; k < n; ++k) {
+      Vec nrm = ns_;
+      if (k == 0 && s > 0) nrm = seg_normal(s - 1) + ns_;                 // shared vertex
+      if (k == 0 && s == 0 && w.closed) nrm = seg_normal(nseg - 1) + ns_;
+      xs.push_back(a + (b - a) * (static_cast<double>(k) / n));
+      ns.push_back(nrm * (1.0 / norm(nrm)));
+    }
+  }
+  if (!w.closed) { xs.push_back(pts.back()); ns.push_back(seg_normal(nseg - 1)); }
+  const double mass = rho_ref * std::pow(w.spacing, dim);
+  for (int layer = 0; layer < w.layers; ++layer) {
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      const double off = layer * w.spacing;
+      p.push(xs[k] - ns[k] * off, Vec{}, rho_ref, mass, Kind::Boundary, 0);
+      const std::size_t i = p.size() - 1;
+      p.layer[i] = static_cast<std::uint8_t>(layer);
+      p.motion[i] = motion;
+      p.normal[i] = ns[k];
+      p.wall_dist[i] = off;
+      p.spacing[i] = w.spacing;
+    }
+  }
+}
+
+// Hydrostatic start (MODEL.md §7): the pressure of each fluid particle is the weight of the
+// fluid above it in its column; a sediment particle's background pressure is the water part.
+void hydrostatic_densities(Particles& p, const Config& cfg, const std::vector<TaitEOS>& eos) {
+  const double g = -cfg.gravity[1];
+  if (!(g > 0) || cfg.gravity[0] != 0.0) return;
+  std::map<long, std::vector<std::size_t>> columns;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.is_fluid(i)) columns[std::lround(std::floor(p.pos[i][0] / cfg.dx))].push_back(i);
+  for (auto& [c, idx] : columns) {
+    std::sort(idx.begin(), idx.end(), [&](auto a, auto b) { return p.pos[a][1] > p.pos[b][1]; });
+    double weight = 0, water_weight = 0;  // per unit area, of the particles above
+    for (std::size_t i : idx) {
+      const auto& ph = cfg.phases[p.phase[i]];
+      const double own = ph.rho0 * g * cfg.dx;
+      const double P = weight + 0.5 * own;
+      if (ph.is_sediment()) p.p_background[i] = water_weight;
+      p.rho[i] = eos[p.phase[i]].density(std::max(0.0, P - p.p_background[i]));
+      p.rho0[i] = p.rho[i];
+      weight += own;
+      if (!ph.is_sediment()) water_weight += own;
+    }
+  }
+}
+
+}  // namespace
+
+Particles create_particles(const Config& cfg, const std::vector<TaitEOS>& eos) {
+  Particles p;
+  const std::size_t expected = estimate_particles(cfg);
+  p.pos.reserve(expected);
+  for (const auto& b : cfg.blocks) {
+    const auto& ph = cfg.phases[b.phase_index];
+    const double mass = ph.rho0 * std::pow(cfg.dx, kDim);
+    const int nx = static_cast<int>(std::floor((b.max[0] - b.min[0]) / cfg.dx + 1e-9));
+    const int nz = static_cast<int>(std::floor((b.max[1] - b.min[1]) / cfg.dx + 1e-9));
+    for (int iz = 0; iz < nz; ++iz)
+      for (int ix = 0; ix < nx; ++ix) {
+        const Vec x{{b.min[0] + (ix + 0.5) * cfg.dx, b.min[1] + (iz + 0.5) * cfg.dx}};
+        p.push(x, b.velocity, ph.rho0, mass, Kind::Fluid, static_cast<std::uint8_t>(b.phase_index));
+      }
+  }
+  for (std::size_t w = 0; w < cfg.walls.size(); ++w)
+    add_wall(p, cfg.walls[w], cfg.walls[w].moving ? static_cast<std::uint16_t>(w + 1) : 0, cfg.phases[0].rho0, kDim);
+  for (std::size_t i = 0; i < p.size(); ++i) p.id[i] = static_cast<std::uint32_t>(i);
+  if (cfg.hydrostatic_init) hydrostatic_densities(p, cfg, eos);
+  return p;
+}
+
+}  // namespace sedsph

@@ -1,0 +1,190 @@
+#include "solver/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "solver/setup.hpp"
+
+namespace sedsph {
+
+const char* to_string(DtLimit l) {
+  switch (l) {
+    case DtLimit::Force: return "force";
+    case DtLimit::Courant: return "courant";
+    default: return "viscous";
+  }
+}
+
+Simulation::Simulation(const Config& cfg) : Simulation(cfg, Particles{}, 0.0, 0, 0.0) {}
+
+Simulation::Simulation(const Config& cfg, Particles initial, double time, long step, double dt)
+    : cfg_(cfg), time_(time), dt_(dt), steps_(step) {
+  c0_ = resolve_sound_speed(cfg_);
+  for (const auto& ph : cfg_.phases) eos_.emplace_back(ph.rho0, c0_);
+  p_ = initial.size() ? std::move(initial) : create_particles(cfg_, eos_);
+  grid_ = NeighbourGrid(cfg_.domain, cfg_.support(), cfg_.periodic_x);
+  wall_.h = cfg_.h();
+  // eps(z) of the repulsive force: by default the still-water level is the top of the fluid
+  // blocks and the still depth their height, as SPHysics sets them from h_SWL.
+  double zmin = HUGE_VAL, zmax = -HUGE_VAL;
+  for (const auto& b : cfg_.blocks) { zmin = std::min(zmin, b.min[1]); zmax = std::max(zmax, b.max[1]); }
+  wall_.swl = std::isnan(cfg_.swl) ? zmax : cfg_.swl;
+  wall_.still_depth = cfg_.still_depth > 0 ? cfg_.still_depth : zmax - zmin;
+  wall_.c0 = c0_;
+  wall_.eps_u_factor = cfg_.epsilon_u_factor;
+  wall_.refined = cfg_.refined_a;
+  wall_.beta = cfg_.sound_coef / 10.0;
+  sps_.dl = std::sqrt(2.0) * cfg_.dx / 2.0;
+  bool multiphase = false, any_sediment = false;
+  for (const auto& ph : cfg_.phases) any_sediment |= ph.is_sediment();
+  multiphase = any_sediment && cfg_.phases.size() > 1;
+  need_gradient_ = cfg_.sps || any_sediment || multiphase;
+  for (std::size_t i = 0; i < p_.size(); ++i) initial_fluid_ += p_.is_fluid(i);
+  remove_escaped();
+  sort_and_bin();
+  compute_rates(time_);
+  if (dt_ <= 0) dt_ = next_dt(bounds_, limit_);
+}
+
+void Simulation::sort_and_bin() {
+  const auto& order = grid_.build(p_.pos);
+  p_.permute(order);
+  grid_.build(p_.pos);  // identity order now: cell ranges are contiguous in memory
+}
+
+double Simulation::next_dt(const TimeStepBounds& b, DtLimit& limit) const {
+  const double f = cfg_.cfl * b.force, c = cfg_.cfl * b.courant, v = b.viscous;
+  double dt = f;
+  limit = DtLimit::Force;
+  if (c < dt) { dt = c; limit = DtLimit::Courant; }
+  if (v < dt) { dt = v; limit = DtLimit::Viscous; }
+  return dt;
+}
+
+// Prescribed motion: wall particles move with their wall's velocity while it is active.
+void Simulation::move_boundaries(double t_from, double t_to, bool full) {
+  (void)full;
+  const std::size_t n = p_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p_.kind[i] != Kind::Boundary || p_.motion[i] == 0) continue;
+    const WallConfig& w = cfg_.walls[p_.motion[i] - 1];
+    const double a = std::clamp(t_from, w.start_time, w.stop_time);
+    const double b = std::clamp(t_to, w.start_time, w.stop_time);
+    p_.pos[i] = p_.pos0[i] + w.velocity * (b - a);
+    const bool active = t_to >= w.start_time && t_to < w.stop_time;
+    p_.vel[i] = active ? w.velocity : Vec{};
+  }
+}
+
+double Simulation::step() {
+  Particles& p = p_;
+  const std::size_t n = p.size();
+  const double dt = dt_;
+  const bool dbc = cfg_.boundary == BoundaryMethod::Dynamic;
+  // The rates at t_n were evaluated at the end of the previous step (or in the constructor).
+  TimeStepBounds b0 = bounds_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.pos0[i] = p.pos[i]; p.vel0[i] = p.vel[i]; p.rho0[i] = p.rho[i];
+    if (p.kind[i] == Kind::Fluid) {
+      p.rho[i] = p.rho0[i] + 0.5 * dt * p.drho[i];
+      p.pos[i] = p.pos0[i] + (p.vel0[i] + p.xsph[i]) * (0.5 * dt);
+      p.vel[i] = p.vel0[i] + p.acc[i] * (0.5 * dt);
+      grid_.wrap(p.pos[i]);
+    } else if (dbc) {
+      p.rho[i] = std::max(p.rho0[i] + 0.5 * dt * p.drho[i], eos_[p.phase[i]].rho0);
+    }
+  }
+  move_boundaries(time_, time_ + 0.5 * dt, false);
+  remove_escaped();
+  grid_.build(p.pos);
+  compute_rates(time_ + 0.5 * dt);
+  TimeStepBounds b1 = bounds_;
+  const std::size_t n1 = p.size();
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n1; ++i) {
+    if (p.kind[i] == Kind::Fluid) {
+      p.vel[i] = p.vel0[i] + p.acc[i] * dt;
+      p.pos[i] = p.pos0[i] + (p.vel0[i] + p.vel[i]) * (0.5 * dt) + p.xsph[i] * dt;
+      grid_.wrap(p.pos[i]);
+      const double eps = -p.drho[i] / p.rho[i] * dt;
+      p.rho[i] = p.rho0[i] * (2.0 - eps) / (2.0 + eps);
+    } else if (dbc) {
+      const double eps = -p.drho[i] / p.rho[i] * dt;
+      p.rho[i] = std::max(p.rho0[i] * (2.0 - eps) / (2.0 + eps), eos_[p.phase[i]].rho0);
+    }
+  }
+  move_boundaries(time_, time_ + dt, true);
+  time_ += dt;
+  ++steps_;
+  remove_escaped();
+  validate_state();
+  sort_and_bin();
+  compute_rates(time_);
+  // SPHysics2D takes the smaller of the bounds found in the evaluations of the step.
+  TimeStepBounds bmin{std::min({b0.force, b1.force, bounds_.force}), std::min({b0.courant, b1.courant, bounds_.courant}),
+                      std::min({b0.viscous, b1.viscous, bounds_.viscous})};
+  dt_ = next_dt(bmin, limit_);
+  if (!(dt_ >= cfg_.dt_min)) {
+    std::ostringstream os;
+    os << "time step collapsed: dt = " << dt_ << " s < checks.dt_min = " << cfg_.dt_min << " s at step " << steps_
+       << ", t = " << time_ << " s (limited by the " << to_string(limit_) << " bound)";
+    throw BlowUp(os.str());
+  }
+  return dt;
+}
+
+// Fluid particles outside the domain box are removed and counted (DualSPHysics's "excluded").
+void Simulation::remove_escaped() {
+  const std::size_t n = p_.size();
+  std::vector<std::uint8_t> flag(n, 0);
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (p_.kind[i] == Kind::Fluid && !cfg_.domain.contains(p_.pos[i])) { flag[i] = 1; ++count; }
+  if (!count) return;
+  p_.remove_if_flagged(flag);
+  escaped_ += count;
+  if (initial_fluid_ && static_cast<double>(escaped_) > cfg_.max_escape_fraction * initial_fluid_) {
+    std::ostringstream os;
+    os << escaped_ << " fluid particles (" << 100.0 * escaped_ / initial_fluid_ << " %) have left the domain by t = "
+       << time_ << " s, more than checks.max_escape_fraction = " << cfg_.max_escape_fraction;
+    throw BlowUp(os.str());
+  }
+}
+
+void Simulation::validate_state() const {
+  const std::size_t n = p_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p_.kind[i] != Kind::Fluid) continue;
+    const double r = p_.rho[i] / eos_[p_.phase[i]].rho0;
+    const bool finite = std::isfinite(p_.pos[i][0]) && std::isfinite(p_.pos[i][1]) && std::isfinite(p_.vel[i][0]) &&
+                        std::isfinite(p_.vel[i][1]) && std::isfinite(p_.rho[i]);
+    if (!finite || std::fabs(r - 1.0) > cfg_.density_band) {
+      std::ostringstream os;
+      os << (finite ? "density out of band" : "non-finite value") << " at step " << steps_ << ", t = " << time_
+         << " s: particle " << p_.id[i] << " (phase " << cfg_.phases[p_.phase[i]].name << ") at (" << p_.pos[i][0]
+         << ", " << p_.pos[i][1] << ") has rho = " << p_.rho[i] << " (rho/rho0 = " << r << "), |u| = " << norm(p_.vel[i]);
+      if (finite) os << "; checks.density_band = " << cfg_.density_band;
+      BlowUp e(os.str());
+      e.particle = i;
+      throw e;
+    }
+  }
+}
+
+Stats Simulation::stats() const {
+  Stats s;
+  s.mass_per_phase.assign(cfg_.phases.size(), 0.0);
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (p_.kind[i] != Kind::Fluid) { ++s.boundary; continue; }
+    ++s.fluid;
+    const double u2 = norm2(p_.vel[i]);
+    s.kinetic_energy += 0.5 * p_.mass[i] * u2;
+    s.max_speed = std::max(s.max_speed, std::sqrt(u2));
+    s.mass_per_phase[p_.phase[i]] += p_.mass[i];
+  }
+  return s;
+}
+
+}  // namespace sedsph

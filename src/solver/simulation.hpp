@@ -1,0 +1,90 @@
+// The time-stepping solver: rates of change from the SPH sums (rates.cpp) and the symplectic
+// integrator with a variable time step (MODEL.md §9).
+#pragma once
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/neighbour_grid.hpp"
+#include "core/particles.hpp"
+#include "io/config.hpp"
+#include "physics/boundary_force.hpp"
+#include "physics/eos.hpp"
+#include "physics/sps.hpp"
+
+namespace sedsph {
+
+// Which bound limited the time step (logged; MODEL.md §9).
+enum class DtLimit { Force, Courant, Viscous };
+const char* to_string(DtLimit l);
+
+// A run that cannot go on: NaN, density out of band, time step collapse, mass escape.
+struct BlowUp : std::runtime_error {
+  using std::runtime_error::runtime_error;
+  std::size_t particle = 0;
+};
+
+struct Stats {
+  double kinetic_energy = 0, max_speed = 0;
+  std::vector<double> mass_per_phase;
+  std::size_t fluid = 0, boundary = 0;
+};
+
+struct TimeStepBounds {
+  double force = HUGE_VAL, courant = HUGE_VAL, viscous = HUGE_VAL;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(const Config& cfg);
+  Simulation(const Config& cfg, Particles initial, double time, long step, double dt);
+
+  // One symplectic step of size dt(); returns the step taken.
+  double step();
+  // Evaluate the rates at the current state (public for the tests and benchmarks).
+  void compute_rates(double t);
+
+  double time() const { return time_; }
+  double dt() const { return dt_; }
+  long step_count() const { return steps_; }
+  DtLimit dt_limit() const { return limit_; }
+  std::size_t escaped() const { return escaped_; }
+  const Config& config() const { return cfg_; }
+  Particles& particles() { return p_; }
+  const Particles& particles() const { return p_; }
+  const NeighbourGrid& grid() const { return grid_; }
+  const std::vector<TaitEOS>& eos() const { return eos_; }
+  double sound_speed() const { return c0_; }
+  Stats stats() const;
+  // Use the serial loop policy instead of OpenMP (tests compare the two).
+  void set_serial(bool s) { serial_ = s; }
+  // Sort particles by cell and rebuild the neighbour grid (also done at every step).
+  void sort_and_bin();
+
+  // Per-evaluation time-step bounds (MODEL.md §9), from the last compute_rates().
+  TimeStepBounds bounds() const { return bounds_; }
+
+ private:
+  void validate_state() const;
+  void move_boundaries(double t_from, double t_to, bool full);
+  void remove_escaped();
+  double next_dt(const TimeStepBounds& b, DtLimit& limit) const;
+
+  Config cfg_;
+  Particles p_;
+  NeighbourGrid grid_;
+  std::vector<TaitEOS> eos_;
+  RepulsiveWall wall_;
+  SPSModel sps_;
+  double c0_ = 0, time_ = 0, dt_ = 0;
+  long steps_ = 0;
+  DtLimit limit_ = DtLimit::Courant;
+  std::size_t escaped_ = 0, initial_fluid_ = 0;
+  bool serial_ = false;
+  bool need_gradient_ = false;
+  TimeStepBounds bounds_;
+  std::vector<double> sigma_;   // per particle: max_j |u_ij.r_ij|/(r^2+eta^2)
+  std::vector<double> nu_max_;  // per particle: largest pair kinematic viscosity
+};
+
+}  // namespace sedsph

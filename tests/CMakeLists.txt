@@ -1,0 +1,24 @@
+include(GoogleTest)
+
+# Operator and unit tests: fast, exact results.
+file(GLOB UNIT_SOURCES CONFIGURE_DEPENDS unit/*.cpp)
+add_executable(unit_tests ${UNIT_SOURCES})
+target_link_libraries(unit_tests PRIVATE sedsph_lib GTest::gtest_main)
+target_compile_definitions(unit_tests PRIVATE SEDSPH_CASES_DIR="${CMAKE_SOURCE_DIR}/cases")
+add_test(NAME unit_tests COMMAND unit_tests)
+
+# Validation cases at coarse resolution, each its own CTest so they run in parallel.
+file(GLOB VALIDATION_SOURCES CONFIGURE_DEPENDS validation/test_*.cpp)
+foreach(src ${VALIDATION_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src} validation/validation_util.cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE sedsph_lib GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE SEDSPH_CASES_DIR="${CMAKE_SOURCE_DIR}/cases"
+    SEDSPH_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data")
+  add_test(NAME validation_${name} COMMAND ${name})
+endforeach()
+
+# Command-line behaviour: exit codes, error messages, outputs read back by meshio.
+add_test(NAME cli_tests COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.py
+         $<TARGET_FILE:sedsph> ${CMAKE_SOURCE_DIR})

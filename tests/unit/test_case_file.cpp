@@ -1,0 +1,105 @@
+// Case-file errors name file, line, key and what was expected (issue: robust input).
+#include <gtest/gtest.h>
+
+#include "io/case_file.hpp"
+
+using namespace sedsph;
+
+namespace {
+const std::string kGood = R"([run]
+end_time = 1.0
+output_interval = 0.1
+[domain]
+min = [0.0, 0.0]
+max = [1.0, 1.0]
+[numerics]
+dx = 0.01
+[[phase]]
+name = "water"
+rho0 = 1000.0
+[[fluid]]
+phase = "water"
+min = [0.1, 0.1]
+max = [0.5, 0.5]
+)";
+
+std::string error_of(const std::string& text, const std::vector<std::string>& overrides = {}) {
+  try {
+    parse_case(text, "case.toml", overrides);
+  } catch (const CaseError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(CaseFile, GoodCaseParsesWithDefaults) {
+  const Config c = parse_case(kGood, "case.toml");
+  EXPECT_DOUBLE_EQ(c.dx, 0.01);
+  EXPECT_DOUBLE_EQ(c.h_factor, 1.3);
+  EXPECT_EQ(c.kernel, KernelType::CubicSpline);
+  EXPECT_EQ(c.blocks.size(), 1u);
+  EXPECT_EQ(estimate_particles(c), 1600u);
+}
+
+TEST(CaseFile, NegativeDxNamesLineKeyAndExpectation) {
+  std::string t = kGood;
+  t.replace(t.find("dx = 0.01"), 9, "dx = -0.01");
+  const std::string e = error_of(t);
+  EXPECT_NE(e.find("case.toml:8"), std::string::npos) << e;
+  EXPECT_NE(e.find("numerics.dx"), std::string::npos) << e;
+  EXPECT_NE(e.find("expected a number > 0"), std::string::npos) << e;
+}
+
+TEST(CaseFile, UnknownKeyIsAnError) {
+  std::string t = kGood;
+  t.replace(t.find("dx = 0.01"), 9, "dx = 0.01\nkernal = \"cubic_spline\"");
+  const std::string e = error_of(t);
+  EXPECT_NE(e.find("case.toml:9"), std::string::npos) << e;
+  EXPECT_NE(e.find("numerics.kernal"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
+}
+
+TEST(CaseFile, MissingRequiredKey) {
+  std::string t = kGood;
+  t.replace(t.find("end_time = 1.0\n"), 15, "");
+  const std::string e = error_of(t);
+  EXPECT_NE(e.find("run.end_time"), std::string::npos) << e;
+  EXPECT_NE(e.find("missing required key"), std::string::npos) << e;
+}
+
+TEST(CaseFile, WrongType) {
+  std::string t = kGood;
+  t.replace(t.find("rho0 = 1000.0"), 13, "rho0 = \"heavy\"");
+  const std::string e = error_of(t);
+  EXPECT_NE(e.find("case.toml:11"), std::string::npos) << e;
+  EXPECT_NE(e.find("expected a number"), std::string::npos) << e;
+}
+
+TEST(CaseFile, SyntaxErrorNamesLine) {
+  std::string t = kGood;
+  t.replace(t.find("[numerics]"), 10, "[numerics");
+  const std::string e = error_of(t);
+  EXPECT_NE(e.find("case.toml:7"), std::string::npos) << e;
+  EXPECT_NE(e.find("syntax error"), std::string::npos) << e;
+}
+
+TEST(CaseFile, OverrideIsValidatedLikeAnyKey) {
+  EXPECT_DOUBLE_EQ(parse_case(kGood, "case.toml", {"numerics.dx=0.02"}).dx, 0.02);
+  const std::string e = error_of(kGood, {"numerics.dx=0"});
+  EXPECT_NE(e.find("numerics.dx"), std::string::npos) << e;
+}
+
+TEST(CaseFile, AbsurdParticleCountRefusedBeforeAllocating) {
+  const std::string e = error_of(kGood, {"numerics.dx=1e-6"});
+  EXPECT_NE(e.find("particles"), std::string::npos) << e;
+}
+
+TEST(CaseFile, ResolvedConfigurationRoundTrips) {
+  const Config a = parse_case(kGood, "case.toml");
+  const Config b = parse_case(to_toml(a), "resolved.toml");
+  EXPECT_DOUBLE_EQ(a.dx, b.dx);
+  EXPECT_DOUBLE_EQ(a.h_factor, b.h_factor);
+  EXPECT_EQ(a.blocks.size(), b.blocks.size());
+  EXPECT_DOUBLE_EQ(a.blocks[0].max[1], b.blocks[0].max[1]);
+}

@@ -1,0 +1,166 @@
+// Operators through the real solver path (Simulation::compute_rates): velocity gradient of a
+// linear field, momentum conservation of the symmetric pair forces, serial == OpenMP.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "io/case_file.hpp"
+#include "solver/simulation.hpp"
+
+using namespace sedsph;
+
+namespace {
+// A patch of fluid on a lattice, no walls, no gravity; phases water and (optionally) sediment.
+Config patch(const std::string& extra_phase_block, const std::string& numerics = "") {
+  const std::string text = R"(
+[run]
+end_time = 1.0
+output_interval = 0.1
+[domain]
+min = [-0.5, -0.5]
+max = [1.5, 1.5]
+[physics]
+gravity = [0.0, 0.0]
+[numerics]
+dx = 0.02
+sound_speed = 10.0
+)" + numerics + R"(
+[[phase]]
+name = "water"
+rho0 = 1000.0
+nu = 1e-3
+)" + extra_phase_block + R"(
+[[fluid]]
+phase = "water"
+min = [0.0, 0.0]
+max = [0.5, 1.0]
+[[fluid]]
+phase = "WATER_OR_SED"
+min = [0.5, 0.0]
+max = [1.0, 1.0]
+)";
+  std::string t = text;
+  const std::string second = extra_phase_block.empty() ? "water" : "sand";
+  t.replace(t.find("WATER_OR_SED"), 12, second);
+  return parse_case(t, "patch.toml");
+}
+
+const std::string kSand = R"(
+[[phase]]
+name = "sand"
+rheology = "hbp"
+rho0 = 1900.0
+mu0 = 0.5
+n = 1.0
+m = 100.0
+friction_angle = 30.0
+)";
+}  // namespace
+
+namespace {
+// u = (a z, 0) gives |gamma_dot| = |a|; u = (a x, -a z) gives 2|a|.
+void check_linear_gradient(bool corrected, double tol) {
+  Config cfg = patch(kSand, corrected ? "gradient_correction = true" : "");
+  Simulation sim(cfg);
+  Particles& p = sim.particles();
+  for (int field = 0; field < 2; ++field) {
+    const double a = 0.7;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      p.vel[i] = field == 0 ? Vec{{a * p.pos[i][1], 0.0}} : Vec{{a * p.pos[i][0], -a * p.pos[i][1]}};
+    sim.compute_rates(0.0);
+    const double expect = field == 0 ? a : 2 * a;
+    int checked = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec& x = p.pos[i];
+      const double margin = 2.0 * cfg.support();
+      if (x[0] < margin || x[0] > 1.0 - margin || x[1] < margin || x[1] > 1.0 - margin) continue;
+      EXPECT_NEAR(p.shear_rate[i], expect, tol * expect) << "at " << x[0] << "," << x[1];
+      ++checked;
+    }
+    EXPECT_GT(checked, 200);
+  }
+  // a constant field has zero gradient to round-off
+  for (auto& u : p.vel) u = Vec{{0.3, -0.2}};
+  sim.compute_rates(0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) EXPECT_LT(p.shear_rate[i], 1e-12);
+}
+}  // namespace
+
+// With the renormalised gradient, exact (round-off) for a linear field in the interior.
+TEST(Operators, CorrectedVelocityGradientOfLinearFieldIsExact) { check_linear_gradient(true, 1e-10); }
+// The paper's uncorrected gradient is off by the lattice sum of the cubic-spline gradient at
+// h = 1.3 dx: sum_j V_j r_ji (x) grad W = -1.0105 I, a 1.05 % error (and no more).
+TEST(Operators, UncorrectedVelocityGradientWithinLatticeError) { check_linear_gradient(false, 0.011); }
+
+namespace {
+void perturb(Simulation& sim, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Particles& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.pos[i] += Vec{{0.2 * sim.config().dx * u(rng), 0.2 * sim.config().dx * u(rng)}};
+    p.vel[i] = Vec{{u(rng), u(rng)}};
+    p.rho[i] *= 1.0 + 0.005 * u(rng);
+  }
+  sim.sort_and_bin();
+}
+
+void check_momentum(Simulation& sim) {
+  sim.compute_rates(0.0);
+  const Particles& p = sim.particles();
+  Vec total{}, scale{};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    total += p.acc[i] * p.mass[i];
+    scale += Vec{{std::fabs(p.acc[i][0] * p.mass[i]), std::fabs(p.acc[i][1] * p.mass[i])}};
+  }
+  ASSERT_GT(scale[0], 0.0);
+  EXPECT_LT(std::fabs(total[0]), 1e-12 * scale[0]);
+  EXPECT_LT(std::fabs(total[1]), 1e-12 * scale[1]);
+}
+}  // namespace
+
+TEST(Operators, WaterPairForcesConserveMomentum) {
+  Simulation sim(patch("", "sps = true\nartificial_viscosity = 0.1"));
+  perturb(sim, 1);
+  check_momentum(sim);
+}
+
+TEST(Operators, WaterSedimentPairForcesConserveMomentum) {
+  // pressure with R_ij, harmonic-mean HBP viscosity, Owen mixture viscosity at the interface
+  Simulation sim(patch(kSand, "sps = true"));
+  perturb(sim, 2);
+  check_momentum(sim);
+}
+
+TEST(Operators, SerialEqualsOpenMP) {
+  Simulation a(patch(kSand, "sps = true\ndensity_diffusion = \"molteni\"\nxsph = 0.5"));
+  perturb(a, 3);
+  Simulation b = a;
+  a.set_serial(true);
+  a.compute_rates(0.0);
+  b.compute_rates(0.0);
+  for (std::size_t i = 0; i < a.particles().size(); ++i) {
+    EXPECT_DOUBLE_EQ(a.particles().acc[i][0], b.particles().acc[i][0]);
+    EXPECT_DOUBLE_EQ(a.particles().acc[i][1], b.particles().acc[i][1]);
+    EXPECT_DOUBLE_EQ(a.particles().drho[i], b.particles().drho[i]);
+  }
+}
+
+TEST(Operators, ConcentrationIsZeroInWaterOneInSedimentBetweenAtInterface) {
+  Simulation sim(patch(kSand));
+  sim.compute_rates(0.0);
+  const Particles& p = sim.particles();
+  const double s = sim.config().support();
+  int interface = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double x = p.pos[i][0];
+    if (x < 0.5 - s) EXPECT_EQ(p.conc[i], 0.0);
+    else if (x > 0.5 + s) EXPECT_EQ(p.conc[i], 1.0);
+    else if (std::fabs(x - 0.5) < 0.5 * sim.config().dx + 1e-9) {
+      EXPECT_GT(p.conc[i], 0.05);
+      EXPECT_LT(p.conc[i], 0.95);
+      ++interface;
+    }
+  }
+  EXPECT_GT(interface, 10);
+}

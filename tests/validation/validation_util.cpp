@@ -1,0 +1,16 @@
+#include "validation/validation_util.hpp"
+
+namespace sedsph::validation {
+
+Config load(const std::string& case_name, const std::vector<std::string>& overrides) {
+  return load_case(std::string(SEDSPH_CASES_DIR) + "/" + case_name, overrides);
+}
+
+void run_until(Simulation& sim, double t_end, const std::function<void(const Simulation&)>& on_step) {
+  while (sim.time() < t_end) {
+    sim.step();
+    if (on_step) on_step(sim);
+  }
+}
+
+}  // namespace sedsph::validation

@@ -1,0 +1,42 @@
+"""Readers for sedsph run directories (frames.pvd + VTU frames, series.csv, profiles/*.csv).
+Uses Debian's python3-numpy and python3-meshio only."""
+import os
+import xml.etree.ElementTree as ET
+
+import numpy as np
+
+
+def read_series(run_dir):
+    """series.csv as a dict of numpy arrays (dt_limit kept as strings)."""
+    path = os.path.join(run_dir, "series.csv")
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+        rows = [line.strip().split(",") for line in f if line.strip()]
+    out = {}
+    for k, name in enumerate(header):
+        col = [r[k] for r in rows]
+        out[name] = np.array(col) if name == "dt_limit" else np.array(col, dtype=float)
+    return out
+
+
+def frame_list(run_dir):
+    """[(time, path)] of the frames listed in frames.pvd."""
+    root = ET.parse(os.path.join(run_dir, "frames.pvd")).getroot()
+    return [(float(d.get("timestep")), os.path.join(run_dir, d.get("file"))) for d in root.iter("DataSet")]
+
+
+def read_frame(path):
+    """One VTU frame: dict with 'points' (N,2) and every point array by name."""
+    import meshio
+    m = meshio.read(path)
+    out = {k: np.asarray(v) for k, v in m.point_data.items()}
+    out["points"] = np.asarray(m.points)[:, :2]
+    return out
+
+
+def read_profile(path):
+    """profiles/frame_NNNNN.csv: (time, dict of columns)."""
+    with open(path) as f:
+        t = float(f.readline().split("=")[1].split()[0])
+    data = np.genfromtxt(path, delimiter=",", names=True, comments="#")
+    return t, {n: data[n] for n in data.dtype.names}
