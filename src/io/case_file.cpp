@@ -193,9 +193,20 @@ void apply_override(toml::table& root, const std::string& item) {
       t->insert(part, toml::table{});
       next = t->get(part);
     }
+    start = dot + 1;
+    if (next->is_array()) {  // arrays of tables take an index: fluid.0.min=[...]
+      const auto dot2 = path.find('.', start);
+      const std::string idx = path.substr(start, dot2 == std::string::npos ? std::string::npos : dot2 - start);
+      const toml::array& arr = *next->as_array();
+      std::size_t k = 0;
+      try { k = std::stoul(idx); } catch (...) { k = arr.size(); }
+      if (k >= arr.size() || !arr.get(k)->is_table() || dot2 == std::string::npos)
+        throw CaseError("--set " + item + ": '" + part + "." + idx + "' is not one of the [[" + part + "]] tables (0-based)");
+      next = next->as_array()->get(k);
+      start = dot2 + 1;
+    }
     if (!next->is_table()) throw CaseError("--set " + item + ": '" + part + "' is not a table");
     t = next->as_table();
-    start = dot + 1;
   }
 }
 

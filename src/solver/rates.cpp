@@ -14,6 +14,8 @@ namespace sedsph {
 
 namespace {
 
+constexpr double kMorrisBetaMax = 1.5;  // cap on d_wall/d_fluid, as Morris et al. (1997)
+
 struct PhaseData {
   bool sediment = false, frozen = false;
   double rho0 = 1000, nu = 1e-6, sin_phi = 0, cos_phi = 1, cohesion = 0, tau_y = 0;
@@ -189,7 +191,7 @@ struct ForcePass {
         // velocity vanishes on the wall line itself.
         const double di = dot(rij, p.normal[j]) - p.wall_dist[j];
         const double dj = p.wall_dist[j];
-        const double ratio = di > 0 ? std::min(1.5, dj / std::max(di, 0.5 * cfg.dx)) : 1.5;
+        const double ratio = di > 0 ? std::min(kMorrisBetaMax, dj / std::max(di, 0.5 * cfg.dx)) : kMorrisBetaMax;
         uj = p.vel[j] + (p.vel[j] - p.vel[i]) * ratio;
       }
     } else {  // dynamic boundary particle: pressure like a fluid particle

@@ -25,7 +25,7 @@ double resolve_sound_speed(const Config& cfg) {
 
 namespace {
 
-void add_wall(Particles& p, const WallConfig& w, std::uint16_t motion, double rho_ref, int dim) {
+void add_wall(Particles& p, const WallConfig& w, std::uint16_t motion, double rho_ref, int dim, const Config& cfg) {
   std::vector<Vec> pts = w.points;
   if (w.closed) pts.push_back(pts.front());
   // Sample each segment at a spacing that divides it exactly; vertices are shared.
@@ -47,7 +47,10 @@ void add_wall(Particles& p, const WallConfig& w, std::uint16_t motion, double rh
       ns.push_back(nrm * (1.0 / norm(nrm)));
     }
   }
-  if (!w.closed) { xs.push_back(pts.back()); ns.push_back(seg_normal(nseg - 1)); }
+  // The open end of a wall is sampled too, unless periodicity maps it onto the start.
+  const double period = cfg.domain.max[0] - cfg.domain.min[0];
+  const bool seam = cfg.periodic_x && std::fabs(std::fabs(pts.back()[0] - pts.front()[0]) - period) < 1e-9 * period;
+  if (!w.closed && !seam) { xs.push_back(pts.back()); ns.push_back(seg_normal(nseg - 1)); }
   const double mass = rho_ref * std::pow(w.spacing, dim);
   for (int layer = 0; layer < w.layers; ++layer) {
     for (std::size_t k = 0; k < xs.size(); ++k) {
@@ -105,7 +108,7 @@ Particles create_particles(const Config& cfg, const std::vector<TaitEOS>& eos) {
       }
   }
   for (std::size_t w = 0; w < cfg.walls.size(); ++w)
-    add_wall(p, cfg.walls[w], cfg.walls[w].moving ? static_cast<std::uint16_t>(w + 1) : 0, cfg.phases[0].rho0, kDim);
+    add_wall(p, cfg.walls[w], cfg.walls[w].moving ? static_cast<std::uint16_t>(w + 1) : 0, cfg.phases[0].rho0, kDim, cfg);
   for (std::size_t i = 0; i < p.size(); ++i) p.id[i] = static_cast<std::uint32_t>(i);
   if (cfg.hydrostatic_init) hydrostatic_densities(p, cfg, eos);
   return p;

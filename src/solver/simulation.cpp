@@ -29,7 +29,8 @@ Simulation::Simulation(const Config& cfg, Particles initial, double time, long s
   // blocks and the still depth their height, as SPHysics sets them from h_SWL.
   double zmin = HUGE_VAL, zmax = -HUGE_VAL;
   for (const auto& b : cfg_.blocks) { zmin = std::min(zmin, b.min[1]); zmax = std::max(zmax, b.max[1]); }
-  wall_.swl = std::isnan(cfg_.swl) ? zmax : cfg_.swl;
+  // Without gravity there is no still-water level: eps(z) = 1.
+  wall_.swl = std::isnan(cfg_.swl) ? (cfg_.g() > 0 ? zmax : NAN) : cfg_.swl;
   wall_.still_depth = cfg_.still_depth > 0 ? cfg_.still_depth : zmax - zmin;
   wall_.c0 = c0_;
   wall_.eps_u_factor = cfg_.epsilon_u_factor;

@@ -1,0 +1,64 @@
+// Hydrostatic tank (cases/hydrostatic_tank.toml) at dx = 0.02 m: after 2 s of settling the
+// pressure grows with depth at rho0 g, the floor pressure is rho0 g H, and no fluid particle
+// ever crosses a wall.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "validation/validation_util.hpp"
+
+using namespace sedsph;
+
+TEST(Hydrostatic, PressureAgainstDepthAndNoWallCrossing) {
+  const double dx = 0.02;
+  Config cfg = validation::load("hydrostatic_tank.toml", {"numerics.dx=0.02", "fluid.0.min=[0.01,0.01]",
+                                                          "fluid.0.max=[0.99,0.51]"});
+  Simulation sim(cfg);
+  std::size_t crossings = 0;
+  validation::run_until(sim, 2.0, [&](const Simulation& s) {
+    const Particles& p = s.particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.is_fluid(i) && (p.pos[i][0] < 0.0 || p.pos[i][0] > 1.0 || p.pos[i][1] < 0.0)) ++crossings;
+  });
+  EXPECT_EQ(crossings, 0u);
+  EXPECT_EQ(sim.escaped(), 0u);
+
+  // Layer means of pressure, layers of thickness dx, from the settled state.
+  const Particles& p = sim.particles();
+  double ztop = -1;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.is_fluid(i)) ztop = std::max(ztop, p.pos[i][1]);
+  std::map<long, std::pair<double, int>> layers;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!p.is_fluid(i)) continue;
+    auto& l = layers[std::lround(std::floor(p.pos[i][1] / dx))];
+    l.first += p.press[i];
+    l.second += 1;
+  }
+  // least-squares slope of P(z) below the top three layers
+  double sz = 0, sp = 0, szz = 0, szp = 0;
+  int n = 0;
+  double p_bottom = 0, z_bottom = 0;
+  for (const auto& [k, v] : layers) {
+    const double z = (k + 0.5) * dx, P = v.first / v.second;
+    if (z > ztop - 2.5 * dx) continue;
+    if (n == 0) { p_bottom = P; z_bottom = z; }
+    sz += z; sp += P; szz += z * z; szp += z * P; ++n;
+  }
+  ASSERT_GT(n, 15);
+  const double slope = (n * szp - sz * sp) / (n * szz - sz * sz);
+  const double rho_g = 1000.0 * 9.81;
+  EXPECT_NEAR(-slope, rho_g, 0.02 * rho_g) << "dP/dz";
+  const double H = ztop + 0.5 * dx;  // free surface: the top particle plus half a spacing
+  EXPECT_NEAR(p_bottom, rho_g * (H - z_bottom), 0.02 * rho_g * (H - z_bottom)) << "floor pressure";
+  // The largest relative error of the layer means against rho0 g (H - z), reported for the docs.
+  double worst = 0;
+  for (const auto& [k, v] : layers) {
+    const double z = (k + 0.5) * dx;
+    if (z > ztop - 2.5 * dx) continue;
+    worst = std::max(worst, std::fabs(v.first / v.second / (rho_g * (H - z)) - 1.0));
+  }
+  std::printf("hydrostatic dx=%.3f: dP/dz = %.1f Pa/m (rho0 g = %.1f), floor P = %.1f Pa vs %.1f Pa, "
+              "worst layer error below the top three layers = %.2f %%\n",
+              dx, -slope, rho_g, p_bottom, rho_g * (H - z_bottom), 100 * worst);
+}
