@@ -38,5 +38,8 @@ def read_profile(path):
     """profiles/frame_NNNNN.csv: (time, dict of columns)."""
     with open(path) as f:
         t = float(f.readline().split("=")[1].split()[0])
-    data = np.genfromtxt(path, delimiter=",", names=True, comments="#")
-    return t, {n: data[n] for n in data.dtype.names}
+    with open(path) as f:
+        f.readline()
+        names = f.readline().strip().split(",")
+    data = np.loadtxt(path, delimiter=",", skiprows=2, ndmin=2)
+    return t, {n: data[:, k] for k, n in enumerate(names)}

@@ -18,6 +18,7 @@ struct Particles {
   std::vector<Kind> kind;
   std::vector<std::uint8_t> phase;     // fluid: phase index; boundary: index of its fluid-facing phase
   std::vector<std::uint8_t> layer;     // boundary: 0 on the wall line (repulsive source), 1.. outward
+  std::vector<std::uint8_t> no_slip;   // boundary: takes part in the viscous sum
   std::vector<std::uint16_t> motion;   // boundary: motion index (0 = fixed)
   std::vector<std::uint32_t> id;       // stable identity across sorting
   std::vector<Vec> normal;             // boundary: unit normal pointing into the fluid

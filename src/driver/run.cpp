@@ -150,7 +150,7 @@ int run_case(const Config& cfg, const RunOptions& opt) {
     out->series_row(sim, 0);
     out->frame(sim);
     double next_frame = cfg.output_interval, next_row = cfg.series_interval;
-    double last_progress = 0;
+    double last_progress = 0, ke_peak = 0;
     const double eps_t = 1e-12 * cfg.end_time;
     while (sim.time() < cfg.end_time - eps_t) {
       try {
@@ -164,6 +164,16 @@ int run_case(const Config& cfg, const RunOptions& opt) {
         if (tty) std::cerr << "\n";
         std::cerr << "sedsph: " << msg << "\n";
         return kBlowUp;
+      }
+      const double ke = sim.stats().kinetic_energy;
+      ke_peak = std::max(ke_peak, ke);
+      const bool at_rest = cfg.stop_kinetic_fraction > 0 && ke_peak > 0 && ke < cfg.stop_kinetic_fraction * ke_peak;
+      if (at_rest) {
+        out->series_row(sim, wall());
+        out->frame(sim);
+        out->log("at rest: kinetic energy " + std::to_string(ke) + " J/m < run.stop_kinetic_fraction x peak " +
+                 std::to_string(ke_peak) + " J/m at t = " + std::to_string(sim.time()) + " s");
+        break;
       }
       if (sim.time() >= next_row - eps_t) {
         out->series_row(sim, wall());

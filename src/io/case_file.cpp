@@ -230,6 +230,7 @@ Config build_config(const toml::table& top, const std::string& file) {
     cfg.output_interval = r.number("output_interval", std::nullopt, 0.0, 1e9, true);
     cfg.series_interval = r.number("series_interval", cfg.output_interval / 10, 0.0, 1e9, true);
     cfg.checkpoint_interval = r.number("checkpoint_interval", 0.0, 0.0, 1e9);
+    cfg.stop_kinetic_fraction = r.number("stop_kinetic_fraction", 0.0, 0.0, 1.0);
     cfg.max_particles = static_cast<std::size_t>(r.integer("max_particles", 20'000'000, 1, 2'000'000'000));
     r.finish();
   }
@@ -377,6 +378,7 @@ Config build_config(const toml::table& top, const std::string& file) {
     w.start_time = r.number("start_time", 0.0, 0.0);
     w.stop_time = r.number("stop_time", HUGE_VAL, 0.0, HUGE_VAL);
     w.moving = norm(w.velocity) > 0;
+    w.no_slip = r.boolean("no_slip", cfg.no_slip);
     r.finish();
     cfg.walls.push_back(w);
   }
@@ -431,6 +433,7 @@ std::string to_toml(const Config& c) {
   toml::table t;
   t.insert("run", toml::table{{"name", c.name}, {"end_time", c.end_time}, {"output_interval", c.output_interval},
                                {"series_interval", c.series_interval}, {"checkpoint_interval", c.checkpoint_interval},
+                               {"stop_kinetic_fraction", c.stop_kinetic_fraction},
                                {"max_particles", static_cast<long long>(c.max_particles)}});
   t.insert("domain", toml::table{{"min", vec(c.domain.min)}, {"max", vec(c.domain.max)}, {"periodic_x", c.periodic_x}});
   t.insert("physics", toml::table{{"gravity", vec(c.gravity)}, {"body_force", vec(c.body_force)}});
@@ -477,7 +480,7 @@ std::string to_toml(const Config& c) {
     toml::array pts;
     for (const auto& p : w.points) pts.push_back(vec(p));
     toml::table wt{{"points", pts}, {"closed", w.closed}, {"layers", w.layers}, {"spacing", w.spacing},
-                   {"velocity", vec(w.velocity)}, {"start_time", w.start_time}};
+                   {"velocity", vec(w.velocity)}, {"start_time", w.start_time}, {"no_slip", w.no_slip}};
     if (std::isfinite(w.stop_time)) wt.insert("stop_time", w.stop_time);
     walls.push_back(wt);
   }

@@ -50,6 +50,7 @@ struct WallConfig {
   double start_time = 0, stop_time = std::numeric_limits<double>::infinity();
   bool moving = false;
   bool closed = false;
+  bool no_slip = true;          // in the viscous sum (a gate is usually frictionless: false)
   int line = 0;
 };
 
@@ -58,6 +59,7 @@ struct Config {
   std::string name = "case";
   // [run]
   double end_time = 1.0, output_interval = 0.1, series_interval = 0;  // 0 -> output_interval/10
+  double stop_kinetic_fraction = 0;  // stop when KE < this x its peak (0 -> off)
   double checkpoint_interval = 0;  // 0 -> off, else seconds of simulated time
   std::size_t max_particles = 20'000'000;
   // [domain]

@@ -186,7 +186,7 @@ struct ForcePass {
         const double c_i = eos[p.phase[i]].sound_speed(p.rho[i]);
         a.a += n * wall.magnitude(psi, xi, uperp, c_i, p.pos[i][1], p.spacing[j]);
       }
-      if (cfg.no_slip) {
+      if (p.no_slip[j]) {
         // Morris et al. (1997): the wall particle carries u_w + (u_w - u_i) d_j/d_i, so the
         // velocity vanishes on the wall line itself.
         const double di = dot(rij, p.normal[j]) - p.wall_dist[j];
@@ -205,7 +205,7 @@ struct ForcePass {
       a.a += rij * fr;
       a.drho += continuity(i, j, dot(p.vel[i] - p.vel[j], rij), F);
     }
-    if (cfg.no_slip) {
+    if (p.no_slip[j]) {
       const Vec uij = p.vel[i] - uj;
       a.a += uij * pair::laminar_factor(p.mass[j], nu_i, p.rho[i], p.rho[j], r2, F, eta2);
       a.nu = std::max(a.nu, nu_i);

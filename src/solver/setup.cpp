@@ -58,6 +58,7 @@ void add_wall(Particles& p, const WallConfig& w, std::uint16_t motion, double rh
       p.push(xs[k] - ns[k] * off, Vec{}, rho_ref, mass, Kind::Boundary, 0);
       const std::size_t i = p.size() - 1;
       p.layer[i] = static_cast<std::uint8_t>(layer);
+      p.no_slip[i] = w.no_slip;
       p.motion[i] = motion;
       p.normal[i] = ns[k];
       p.wall_dist[i] = off;
