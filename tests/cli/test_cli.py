@@ -1,1 +1,95 @@
-print("1 passed, 0 failed")
+#!/usr/bin/python3
+"""Command-line behaviour of sedsph: exit codes, error messages naming file/line/key, nothing
+written on bad input, outputs that meshio reads back, blow-up diagnostics. Usage: test_cli.py SEDSPH SRC_DIR"""
+import os
+import subprocess
+import sys
+import tempfile
+import xml.etree.ElementTree as ET
+
+import meshio
+import numpy as np
+
+SEDSPH, SRC = sys.argv[1], sys.argv[2]
+CASES = os.path.join(SRC, "cases")
+results = []
+
+
+def check(name, cond, detail=""):
+    results.append(cond)
+    print(("ok   " if cond else "FAIL ") + name + ("" if cond else ": " + detail))
+
+
+def run(*args, cwd=None):
+    p = subprocess.run([SEDSPH, *args], capture_output=True, text=True, cwd=cwd, timeout=600)
+    return p.returncode, p.stdout + p.stderr
+
+
+GOOD = open(os.path.join(CASES, "dambreak_koshizuka.toml")).read()
+
+with tempfile.TemporaryDirectory() as tmp:
+    code, out = run("--version")
+    check("--version", code == 0 and "sedsph" in out, out)
+    code, out = run("--help")
+    check("--help", code == 0 and "run" in out and "check" in out, out)
+    for case in sorted(os.listdir(CASES)):
+        code, out = run("check", os.path.join(CASES, case))
+        check(f"check {case}", code == 0 and "ok" in out, out)
+
+    # Malformed case files: exit 2, message names the file, line and key, nothing written.
+    bad = {
+        "negative_dx": (GOOD.replace("dx = 0.0073", "dx = -0.0073"), ["numerics.dx", ":13:", "> 0"]),
+        "unknown_key": (GOOD.replace("cfl = 0.2", "cfl = 0.2\ncourant = 0.3"), ["numerics.courant", "unknown key"]),
+        "wrong_type": (GOOD.replace("rho0 = 1000.0", "rho0 = \"water\""), ["phase.rho0", "expected a number"]),
+        "syntax": (GOOD.replace("[numerics]", "[numerics"), ["syntax error", ":12:"]),
+        "missing_end_time": (GOOD.replace("end_time = 0.40 ", "#"), ["run.end_time", "missing"]),
+        "bad_kernel": (GOOD.replace('"cubic_spline"', '"gaussian"'), ["numerics.kernel", "cubic_spline"]),
+        "h_out_of_range": (GOOD.replace("h_factor = 1.3", "h_factor = 7.0"), ["numerics.h_factor", "<= 3"]),
+        "block_outside": (GOOD.replace("max = [0.14965, 0.29565]", "max = [0.14965, 2.0]"), ["outside the [domain]"]),
+        "unknown_phase": (GOOD.replace('phase = "water"', 'phase = "oil"'), ["fluid.phase", "oil"]),
+        "absurd_count": (GOOD.replace("dx = 0.0073", "dx = 0.000001"), ["particles", "max_particles"]),
+    }
+    for name, (text, needles) in bad.items():
+        path = os.path.join(tmp, name + ".toml")
+        with open(path, "w") as f:
+            f.write(text)
+        outdir = os.path.join(tmp, "out_" + name)
+        code, out = run("run", path, "--out", outdir, "-q")
+        ok = code == 2 and all(n in out for n in needles) and path in out and not os.path.exists(outdir)
+        check(f"bad input {name}", ok, f"code {code}: {out.strip()}")
+
+    # A short real run: outputs exist and read back.
+    outdir = os.path.join(tmp, "run")
+    code, out = run("run", os.path.join(CASES, "dambreak_koshizuka.toml"), "--out", outdir, "-q",
+                    "--set", "run.end_time=0.04", "--set", "numerics.dx=0.0146",
+                    "--set", "fluid.0.min=[0.0073,0.0073]", "--set", "fluid.0.max=[0.1533,0.2993]")
+    check("short run exits 0", code == 0, out)
+    pvd = ET.parse(os.path.join(outdir, "frames.pvd")).getroot()
+    files = [d.get("file") for d in pvd.iter("DataSet")]
+    check("pvd lists the frames", len(files) == 3, str(files))
+    m = meshio.read(os.path.join(outdir, files[-1]))
+    fields = {"velocity", "density", "pressure", "phase", "viscosity"}
+    check("vtu fields", fields <= set(m.point_data), str(list(m.point_data)))
+    series = np.genfromtxt(os.path.join(outdir, "series.csv"), delimiter=",", names=True, dtype=None, encoding=None)
+    npts = int(series["n_fluid"][-1] + series["n_boundary"][-1])
+    check("vtu point count matches the series", m.points.shape[0] == npts, f"{m.points.shape[0]} vs {npts}")
+    rho = np.ravel(m.point_data["density"])
+    check("densities physical", np.all((rho > 900) & (rho < 1100)), str(rho.min()))
+    check("resolved config written", os.path.exists(os.path.join(outdir, "config.toml")))
+    code, out = run("check", os.path.join(outdir, "config.toml"))
+    check("resolved config parses", code == 0, out)
+    check("no temporary files left", not any(".tmp." in f for _, _, fs in os.walk(outdir) for f in fs))
+    code, out = run("run", os.path.join(CASES, "dambreak_koshizuka.toml"), "--out", outdir, "-q")
+    check("existing output refused", code == 2 and "--force" in out, out)
+
+    # A run that cannot go on: a diagnostic, exit 3, the blow-up state and the last good frames kept.
+    outdir = os.path.join(tmp, "blowup")
+    code, out = run("run", os.path.join(CASES, "dambreak_koshizuka.toml"), "--out", outdir, "-q",
+                    "--set", "checks.density_band=0.001", "--set", "run.output_interval=0.001")
+    check("blow-up exits 3", code == 3 and "density out of band" in out and "particle" in out, out)
+    check("blow-up frame written", os.path.exists(os.path.join(outdir, "frames", "blowup.vtu")))
+    check("last good frame kept", os.path.exists(os.path.join(outdir, "frames", "frame_00000.vtu")))
+
+passed = sum(results)
+print(f"{passed} passed, {len(results) - passed} failed")
+sys.exit(0 if passed == len(results) else 1)
