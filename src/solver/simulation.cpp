@@ -64,8 +64,7 @@ double Simulation::next_dt(const TimeStepBounds& b, DtLimit& limit) const {
 }
 
 // Prescribed motion: wall particles move with their wall's velocity while it is active.
-void Simulation::move_boundaries(double t_from, double t_to, bool full) {
-  (void)full;
+void Simulation::move_boundaries(double t_from, double t_to) {
   const std::size_t n = p_.size();
   for (std::size_t i = 0; i < n; ++i) {
     if (p_.kind[i] != Kind::Boundary || p_.motion[i] == 0) continue;
@@ -97,7 +96,7 @@ double Simulation::step() {
       p.rho[i] = std::max(p.rho0[i] + 0.5 * dt * p.drho[i], eos_[p.phase[i]].rho0);
     }
   }
-  move_boundaries(time_, time_ + 0.5 * dt, false);
+  move_boundaries(time_, time_ + 0.5 * dt);
   remove_escaped();
   grid_.build(p.pos);
   compute_rates(time_ + 0.5 * dt);
@@ -116,7 +115,7 @@ double Simulation::step() {
       p.rho[i] = std::max(p.rho0[i] * (2.0 - eps) / (2.0 + eps), eos_[p.phase[i]].rho0);
     }
   }
-  move_boundaries(time_, time_ + dt, true);
+  move_boundaries(time_, time_ + dt);
   time_ += dt;
   ++steps_;
   remove_escaped();

@@ -66,7 +66,7 @@ class Simulation {
 
  private:
   void validate_state() const;
-  void move_boundaries(double t_from, double t_to, bool full);
+  void move_boundaries(double t_from, double t_to);
   void remove_escaped();
   double next_dt(const TimeStepBounds& b, DtLimit& limit) const;
 
