@@ -62,7 +62,9 @@ def main():
     still_back = float(np.mean(speed[back] < 1e-3)) if back.any() else float("nan")
 
     runout = (L_inf - a.l0) / a.l0
+    runout4 = (np.interp(4 * tstar, t, xf) - a.l0) / a.l0  # at the end of the flow in the literature
     rows = [
+        ("runout_normalised_at_4tstar", runout4, 1.2 * aspect, 1.8 * aspect, "(x_f(4 t*) - l0)/l0"),
         ("runout_normalised", runout, 1.2 * aspect, 1.8 * aspect, "(L_inf - l0)/l0; Lube 1.2a .. Lajeunesse 1.8a"),
         ("L_inf_m", L_inf, a.l0 * (1 + 1.2 * aspect), a.l0 * (1 + 1.8 * aspect), "final front from the back wall"),
         ("H_inf_over_h0", H_inf / a.h0, 0.95, 1.05, "a < 0.7 keeps its height"),
@@ -105,7 +107,8 @@ def main():
     fig.tight_layout(); fig.savefig(os.path.join(out, "collapse_front.png"), dpi=120)
 
     print(f"granular collapse ({run}): run-out (L_inf - l0)/l0 = {runout:.3f} = {runout / aspect:.2f} a "
-          f"(published 1.2a..1.8a = {1.2 * aspect:.2f}..{1.8 * aspect:.2f}); L_inf = {L_inf * 1000:.1f} mm; "
+          f"(published 1.2a..1.8a = {1.2 * aspect:.2f}..{1.8 * aspect:.2f}); at 4 t*: {runout4:.3f} = "
+          f"{runout4 / aspect:.2f} a; L_inf = {L_inf * 1000:.1f} mm; "
           f"H_inf/h0 = {H_inf / a.h0:.3f}; front stops at {t_stop / tstar:.2f} t*; run ended at {t[-1] / tstar:.2f} t*; "
           f"still fraction of the back half {still_back:.2f}")
     print(f"figures: {out}/collapse_profiles.png, {out}/collapse_front.png; numbers: {out}/summary.csv")
