@@ -37,10 +37,10 @@ Simulation::Simulation(const Config& cfg, Particles initial, double time, long s
   wall_.refined = cfg_.refined_a;
   wall_.beta = cfg_.sound_coef / 10.0;
   sps_.dl = std::sqrt(2.0) * cfg_.dx / 2.0;
-  bool multiphase = false, any_sediment = false;
+  // Pass 1 (velocity gradient, concentration) is needed for SPS and for any sediment phase.
+  bool any_sediment = false;
   for (const auto& ph : cfg_.phases) any_sediment |= ph.is_sediment();
-  multiphase = any_sediment && cfg_.phases.size() > 1;
-  need_gradient_ = cfg_.sps || any_sediment || multiphase;
+  need_gradient_ = cfg_.sps || any_sediment;
   for (std::size_t i = 0; i < p_.size(); ++i) initial_fluid_ += p_.is_fluid(i);
   remove_escaped();
   sort_and_bin();
