@@ -13,7 +13,7 @@ struct CountPass {
   struct Acc { int n = 0; };
   bool wants(std::size_t) const { return true; }
   Acc begin(std::size_t) const { return {}; }
-  void pair(std::size_t, std::size_t j, const Vec&, double, Acc& a) const { a.n += p.kind[j] == Kind::Fluid; }
+  void pair(std::size_t, const Neighbour& nb, Acc& a) const { a.n += p.kind[nb.j] == Kind::Fluid; }
   void end(std::size_t i, Acc& a) const { out[i] = a.n; }
 };
 }  // namespace

@@ -1,6 +1,7 @@
 // Smoothing kernels (MODEL.md §2). Both have support 2h. grad_factor(r) = (dW/dr)/r so that
 // grad_i W_ij = r_ij * grad_factor(|r_ij|).
 #pragma once
+#include <algorithm>
 #include <numbers>
 #include <string>
 
@@ -17,17 +18,20 @@ struct CubicSplineKernel {
       : h(h_), inv_h(1.0 / h_), alpha(kDim == 2 ? 10.0 / (7.0 * std::numbers::pi * h_ * h_)
                                                  : 1.0 / (std::numbers::pi * h_ * h_ * h_)) {}
   double support() const { return 2.0 * h; }
+  // Branch-free (a neighbour's q is below 1 for a quarter of the pairs, unpredictably):
+  // W = alpha (t^3/4 - u^3) with t = max(2 - q, 0), u = max(1 - q, 0), which is the two-piece spline.
   double W(double r) const {
     const double q = r * inv_h;
-    if (q < 1.0) return alpha * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
-    if (q < 2.0) { const double t = 2.0 - q; return alpha * 0.25 * t * t * t; }
-    return 0.0;
+    const double t = std::max(2.0 - q, 0.0), u = std::max(1.0 - q, 0.0);
+    return alpha * (0.25 * t * t * t - u * u * u);
   }
+  // (dW/dr)/r: alpha/h^2 (-3 + 9q/4) for q < 1, -3 alpha t^2/(4 h r) for 1 <= q < 2, 0 beyond.
   double grad_factor(double r) const {
     const double q = r * inv_h;
-    if (q < 1.0) return alpha * inv_h * inv_h * (-3.0 + 2.25 * q);
-    if (q < 2.0) { const double t = 2.0 - q; return -0.75 * alpha * inv_h * t * t / r; }
-    return 0.0;
+    const double t = std::max(2.0 - q, 0.0);
+    const double inner = alpha * inv_h * inv_h * (-3.0 + 2.25 * q);
+    const double outer = -0.75 * alpha * inv_h * t * t / std::max(r, 1e-300);
+    return q < 1.0 ? inner : outer;
   }
 };
 
@@ -38,16 +42,15 @@ struct WendlandC2Kernel {
       : h(h_), inv_h(1.0 / h_), alpha(kDim == 2 ? 7.0 / (4.0 * std::numbers::pi * h_ * h_)
                                                  : 21.0 / (16.0 * std::numbers::pi * h_ * h_ * h_)) {}
   double support() const { return 2.0 * h; }
+  // Branch-free (t = max(1 - q/2, 0) is zero beyond the support), so the pair loop vectorises it.
   double W(double r) const {
     const double q = r * inv_h;
-    if (q >= 2.0) return 0.0;
-    const double t = 1.0 - 0.5 * q, t2 = t * t;
+    const double t = std::max(1.0 - 0.5 * q, 0.0), t2 = t * t;
     return alpha * t2 * t2 * (2.0 * q + 1.0);
   }
   double grad_factor(double r) const {
     const double q = r * inv_h;
-    if (q >= 2.0) return 0.0;
-    const double t = 1.0 - 0.5 * q;
+    const double t = std::max(1.0 - 0.5 * q, 0.0);
     return -5.0 * alpha * inv_h * inv_h * t * t * t;  // (dW/dr)/r = -5 alpha q t^3 /(h r)
   }
 };

@@ -1,9 +1,13 @@
 // The one neighbour-loop primitive (STYLE.md §3). Every interaction is a functor with
-//   Acc begin(i); void pair(i, j, r_ij, r2, Acc&); void end(i, Acc&)
-// called for each ordered pair (i, j), j != i, |r_ij| < support, for every i with ia.wants(i). Each i owns its accumulator, so
-// the threading strategy is only a policy of this loop: the physics never changes with it.
+//   Acc begin(i); void pair(i, const Neighbour& nb, Acc&); void end(i, Acc&)
+// called for each ordered pair (i, nb.j), j != i, |r_ij| < support, for every i with ia.wants(i).
+// Each i owns its accumulator, so the threading strategy is only a policy of this loop: the
+// physics never changes with it.
 #pragma once
+#include <cmath>
 #include <cstdint>
+#include <type_traits>
+#include <vector>
 
 #include "core/neighbour_grid.hpp"
 
@@ -12,8 +16,23 @@ namespace sedsph {
 struct SerialPolicy {};
 struct OpenMPPolicy {};
 
-template <class Policy, class Interaction>
-void for_each_pair(Policy, const NeighbourGrid& grid, const std::vector<Vec>& pos, const Interaction& ia) {
+// One neighbour j of i: r_ij = r_i - r_j (minimum image), r2 = |r_ij|^2, r = |r_ij|, and, when the
+// loop is given a kernel, F = (dW/dr)/r (grad_i W_ij = F r_ij) and W = W(r); else F = W = 0.
+struct Neighbour {
+  std::uint32_t j;
+  Vec rij;
+  double r2, r, F, W;
+};
+
+// No kernel: the loop fills only the geometry.
+struct NoKernel {
+  double W(double) const { return 0.0; }
+  double grad_factor(double) const { return 0.0; }
+};
+
+template <class Policy, class Kernel, class Interaction>
+void for_each_pair(Policy, const NeighbourGrid& grid, const std::vector<Vec>& pos, const Kernel& kernel,
+                   const Interaction& ia) {
   const int nx = grid.cells_x(), nz = grid.cells_z();
   const bool periodic = grid.periodic_x();
   const double support2 = grid.support() * grid.support();
@@ -39,20 +58,38 @@ void for_each_pair(Policy, const NeighbourGrid& grid, const std::vector<Vec>& po
         lo[nr] = start[nc]; hi[nr] = start[nc + 1]; ++nr;
       }
     }
+    std::size_t candidates = 0;
+    for (int r = 0; r < nr; ++r) candidates += hi[r] - lo[r];
+    // Two sweeps per i. The first gathers the neighbours without a branch on the distance (two
+    // thirds of a 3x3 stencil's candidates are rejected) and evaluates r, W and F in a loop with
+    // no dependence between iterations, which the compiler vectorises; the second runs the
+    // interaction on them in the candidates' order. The square root and the kernel's division,
+    // inside the interaction, were a latency chain that kept one pair from overlapping the next.
+    thread_local std::vector<Neighbour> nb;
+    if (nb.size() < candidates) nb.resize(candidates);
     for (std::uint32_t a = start[c]; a < start[c + 1]; ++a) {
       const std::uint32_t i = order[a];
       if (!ia.wants(i)) continue;
       const Vec xi = pos[i];
-      auto acc = ia.begin(i);
+      std::size_t k = 0;
       for (int r = 0; r < nr; ++r) {
         for (std::uint32_t b = lo[r]; b < hi[r]; ++b) {
           const std::uint32_t j = order[b];
-          if (j == i) continue;
           const Vec rij = grid.separation(xi, pos[j]);
           const double r2 = norm2(rij);
-          if (r2 < support2) ia.pair(i, j, rij, r2, acc);
+          nb[k].j = j; nb[k].rij = rij; nb[k].r2 = r2;
+          k += static_cast<std::size_t>((r2 < support2) & (j != i));
         }
       }
+      Neighbour* n = nb.data();
+      for (std::size_t q = 0; q < k; ++q) {
+        const double r = std::sqrt(n[q].r2);
+        n[q].r = r;
+        n[q].F = kernel.grad_factor(r);
+        n[q].W = kernel.W(r);
+      }
+      auto acc = ia.begin(i);
+      for (std::size_t q = 0; q < k; ++q) ia.pair(i, n[q], acc);
       ia.end(i, acc);
     }
   };
@@ -66,9 +103,15 @@ void for_each_pair(Policy, const NeighbourGrid& grid, const std::vector<Vec>& po
   }
 }
 
+template <class Policy, class Interaction>
+void for_each_pair(Policy policy, const NeighbourGrid& grid, const std::vector<Vec>& pos, const Interaction& ia) {
+  for_each_pair(policy, grid, pos, NoKernel{}, ia);
+}
+
 // Same contract, O(N^2): the brute-force twin used by the tests (STYLE.md §5).
-template <class Interaction>
-void for_each_pair_brute_force(const NeighbourGrid& grid, const std::vector<Vec>& pos, const Interaction& ia) {
+template <class Kernel, class Interaction>
+void for_each_pair_brute_force(const NeighbourGrid& grid, const std::vector<Vec>& pos, const Kernel& kernel,
+                               const Interaction& ia) {
   const double support2 = grid.support() * grid.support();
   for (std::uint32_t i = 0; i < pos.size(); ++i) {
     if (!ia.wants(i)) continue;
@@ -77,10 +120,17 @@ void for_each_pair_brute_force(const NeighbourGrid& grid, const std::vector<Vec>
       if (j == i) continue;
       const Vec rij = grid.separation(pos[i], pos[j]);
       const double r2 = norm2(rij);
-      if (r2 < support2) ia.pair(i, j, rij, r2, acc);
+      if (!(r2 < support2)) continue;
+      const double r = std::sqrt(r2);
+      ia.pair(i, Neighbour{j, rij, r2, r, kernel.grad_factor(r), kernel.W(r)}, acc);
     }
     ia.end(i, acc);
   }
+}
+
+template <class Interaction>
+void for_each_pair_brute_force(const NeighbourGrid& grid, const std::vector<Vec>& pos, const Interaction& ia) {
+  for_each_pair_brute_force(grid, pos, NoKernel{}, ia);
 }
 
 }  // namespace sedsph

@@ -13,43 +13,45 @@ inline double pressure_factor(double mj, double pi_rho2, double pj_rho2, double 
 }
 
 // Grenier et al. (2009): -m_j ((P_i + P_j)/(rho_i rho_j) + R_ij) grad_i W_ij, the pressure term
-// whose energy-conjugate is the continuity form rho_i sum V_j u_ij.grad W (stable across a density jump).
-inline double pressure_factor_grenier(double mj, double Pi, double Pj, double rhoi, double rhoj, double R, double F) {
-  return -mj * ((Pi + Pj) / (rhoi * rhoj) + R) * F;
+// whose energy-conjugate is the continuity form rho_i sum V_j u_ij.grad W (stable across a density
+// jump). inv_rho_ij = 1/(rho_i rho_j).
+inline double pressure_factor_grenier(double mj, double Pi, double Pj, double inv_rho_ij, double R, double F) {
+  return -mj * ((Pi + Pj) * inv_rho_ij + R) * F;
 }
 
 // Interface term R_ij (P-11): K (rho_d - rho_l)/(rho_d + rho_l) |(P_i + P_j)/(rho_i rho_j)|.
-inline double interface_term(double K, double rho0_a, double rho0_b, double Pi, double Pj, double rhoi, double rhoj) {
+// inv_rho_ij = 1/(rho_i rho_j).
+inline double interface_term(double K, double rho0_a, double rho0_b, double Pi, double Pj, double inv_rho_ij) {
   const double hi = std::max(rho0_a, rho0_b), lo = std::min(rho0_a, rho0_b);
-  return K * (hi - lo) / (hi + lo) * std::fabs((Pi + Pj) / (rhoi * rhoj));
+  return K * (hi - lo) / (hi + lo) * std::fabs((Pi + Pj) * inv_rho_ij);
 }
 
 // Morris et al. (1997) laminar viscosity (P-10): m_j 4 nu_ij (r_ij . grad W)/((rho_i+rho_j)(r^2+eta^2)) u_ij,
-// returned as the scalar factor of u_ij.
-inline double laminar_factor(double mj, double nu_ij, double rhoi, double rhoj, double r2, double F, double eta2) {
-  return mj * 4.0 * nu_ij * (r2 * F) / ((rhoi + rhoj) * (r2 + eta2));
+// returned as the scalar factor of u_ij. inv_r2e = 1/(r^2 + eta^2), shared by the pair's terms.
+inline double laminar_factor(double mj, double nu_ij, double rhoi, double rhoj, double r2, double F, double inv_r2e) {
+  return mj * 4.0 * nu_ij * (r2 * F) * inv_r2e / (rhoi + rhoj);
 }
 
 // Monaghan (1992) artificial viscosity: -m_j Pi_ij grad W, Pi_ij = -alpha c_ij mu_ij / rho_ij,
 // mu_ij = h u_ij.r_ij/(r^2 + eta^2), for approaching pairs only; scalar factor of r_ij.
-inline double artificial_factor(double mj, double alpha, double h, double cij, double rho_ij, double ur, double r2,
-                                double F, double eta2) {
+inline double artificial_factor(double mj, double alpha, double h, double cij, double rho_ij, double ur, double F,
+                                double inv_r2e) {
   if (ur >= 0) return 0.0;
-  const double mu = h * ur / (r2 + eta2);
+  const double mu = h * ur * inv_r2e;
   return mj * alpha * cij * mu / rho_ij * F;  // -m_j * (-alpha c mu / rho) * F
 }
 
 // Continuity: Grenier (P-9) rho_i (m_j/rho_j) u_ij.grad W, or classic (P-6) m_j u_ij.grad W.
-inline double continuity_grenier(double rhoi, double mj, double rhoj, double ur, double F) {
-  return rhoi * (mj / rhoj) * ur * F;
+inline double continuity_grenier(double rhoi, double mj, double inv_rhoj, double ur, double F) {
+  return rhoi * (mj * inv_rhoj) * ur * F;
 }
 inline double continuity_classic(double mj, double ur, double F) { return mj * ur * F; }
 
 // Density diffusion (Molteni & Colagrossi 2009), a Brookshaw Laplacian of rho:
 //   delta h c0 * 2 V_j (rho_i - rho_j) (r_ij.grad W)/(r^2 + eta^2).
 // For the Fourtakas et al. (2019) variant drho_ij is rho_i - rho_j minus its hydrostatic part.
-inline double density_diffusion(double delta_h_c0, double Vj, double drho_ij, double r2, double F, double eta2) {
-  return delta_h_c0 * Vj * 2.0 * drho_ij * (r2 * F) / (r2 + eta2);
+inline double density_diffusion(double delta_h_c0, double Vj, double drho_ij, double r2, double F, double inv_r2e) {
+  return delta_h_c0 * Vj * 2.0 * drho_ij * (r2 * F) * inv_r2e;
 }
 
 }  // namespace sedsph::pair

@@ -25,7 +25,7 @@ namespace sedsph {
 void Simulation::implicit_viscosity(double dt, int picard) {
   const auto t_start = std::chrono::steady_clock::now();
   const std::size_t n = p_.size();
-  const auto phases = phase_data(cfg_);
+  const auto& phases = phases_;
   unknown_.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) unknown_[i] = p_.kind[i] == Kind::Fluid && !phases[p_.phase[i]].frozen;
   ustar_ = p_.vel;

@@ -29,17 +29,18 @@ struct GradientPass {
   Particles& out;
   std::uint32_t* neighbours;  // if set: the number of neighbours of each i (sizes the implicit solve's rows)
 
-  struct Acc { Tensor2 G, M; double wsum = 0, wsed = 0; std::uint32_t count = 0; };
+  struct Acc { Tensor2 G, M; double wsum = 0, wsed = 0, wp = 0; std::uint32_t count = 0; };
   bool wants(std::size_t i) const { return p.kind[i] == Kind::Fluid; }
   Acc begin(std::size_t) const { return {}; }
-  void pair(std::size_t i, std::size_t j, const Vec& rij, double r2, Acc& a) const {
+  [[gnu::always_inline]] void pair(std::size_t i, const Neighbour& nb, Acc& a) const {
+    const std::size_t j = nb.j;
+    const Vec& rij = nb.rij;
     ++a.count;
     const bool fj = p.kind[j] == Kind::Fluid;
     // With boundary.wall_shear, no-slip walls shear the fluid: they enter with Morris's
     // extrapolated velocity (and the volume of the viscous sum). Off by default, as in SPHysics.
     if (!fj && !(p.no_slip[j] && wall_shear)) return;
-    const double r = std::sqrt(r2);
-    const double F = kernel.grad_factor(r);
+    const double F = nb.F;
     const double V = p.mass[j] / p.rho[j];
     const Vec uj = fj ? p.vel[j] : no_slip_velocity(p, i, j, rij, dx);
     const Vec du = uj - p.vel[i];  // MODEL.md §5: sum V_j (u_j - u_i) d_b W
@@ -50,9 +51,16 @@ struct GradientPass {
       a.M.zx -= V * rij[1] * rij[0] * F; a.M.zz -= V * rij[1] * rij[1] * F;
     }
     if (!fj) return;  // the concentration C counts fluid neighbours only
-    const double W = kernel.W(r);
+    const double W = nb.W;
     a.wsum += W;
-    if (phases[p.phase[j]].sediment) a.wsed += W;
+    if (phases[p.phase[j]].sediment) {
+      a.wsed += W;
+      a.wp += W * effective_pressure(j);
+    }
+  }
+  // p' of MODEL.md §5: the total pressure (dry) or the part above the pore-water background.
+  double effective_pressure(std::size_t i) const {
+    return phases[p.phase[i]].yield_total ? out.press[i] : out.press[i] - p.p_background[i];
   }
   void end(std::size_t i, Acc& a) const {
     if (neighbours) neighbours[i] = a.count;
@@ -70,7 +78,11 @@ struct GradientPass {
     const double shear = rheology::shear_rate(a.G);
     out.shear_rate[i] = shear;
     if (ph.sediment) {
-      const double p_eff = ph.yield_total ? out.press[i] : out.press[i] - p.p_background[i];
+      // With yield_pressure_smoothing, p' is the Shepard average over the particle and its
+      // sediment neighbours: the overburden without the particle-scale acoustic noise of WCSPH.
+      const double W0 = kernel.W(0.0);
+      const double p_eff = ph.yield_smoothing ? (W0 * effective_pressure(i) + a.wp) / (W0 + a.wsed)
+                                              : effective_pressure(i);
       const double ty = rheology::mohr_coulomb(p_eff, ph.sin_phi, ph.cos_phi, ph.cohesion) + ph.tau_y;
       out.tau_y[i] = ty;
       out.eta[i] = rheology::hbp_viscosity(shear, ty, ph.hbp);
@@ -96,12 +108,13 @@ struct WallPressurePass {
   struct Acc { double w = 0, pw = 0; Vec rw; };
   bool wants(std::size_t i) const { return p.kind[i] == Kind::Boundary; }
   Acc begin(std::size_t) const { return {}; }
-  void pair(std::size_t, std::size_t j, const Vec& rij, double r2, Acc& a) const {
+  void pair(std::size_t, const Neighbour& nb, Acc& a) const {
+    const std::size_t j = nb.j;
     if (p.kind[j] != Kind::Fluid) return;
-    const double W = kernel.W(std::sqrt(r2));
+    const double W = nb.W;
     a.w += W;
     a.pw += out.press[j] * W;
-    a.rw += rij * (p.rho[j] * W);
+    a.rw += nb.rij * (p.rho[j] * W);
   }
   void end(std::size_t i, Acc& a) const {
     out.press[i] = a.w > 0 ? std::max(0.0, (a.pw + dot(g, a.rw)) / a.w) : 0.0;
@@ -115,7 +128,7 @@ struct CountPass {
   struct Acc { std::uint32_t n = 0; };
   bool wants(std::size_t i) const { return p.kind[i] == Kind::Fluid; }
   Acc begin(std::size_t) const { return {}; }
-  void pair(std::size_t, std::size_t, const Vec&, double, Acc& a) const { ++a.n; }
+  void pair(std::size_t, const Neighbour&, Acc& a) const { ++a.n; }
   void end(std::size_t i, Acc& a) const { count[i] = a.n; }
 };
 
@@ -127,6 +140,7 @@ struct ForcePass {
   const Config& cfg;
   const RepulsiveWall& wall;
   const std::vector<TaitEOS>& eos;
+  const PairInputs& in;
   Particles& out;
   std::vector<double>& sigma;
   std::vector<double>& nu_max;
@@ -144,53 +158,58 @@ struct ForcePass {
   }
   // The laminar term's weight without nu, -m_i (m_j 4 r.gradW/((rho_i+rho_j)(r^2+eta^2))), for
   // the implicit solve; a wall's (1 + beta) of Morris's extrapolation folded in.
-  void store_viscous(std::size_t i, std::size_t j, double r2, double F, double factor, Acc& a) const {
+  void store_viscous(std::size_t i, std::size_t j, double r2, double F, double inv_r2e, double factor, Acc& a) const {
     csr->col[a.k] = static_cast<std::uint32_t>(j);
-    csr->geo[a.k] = -p.mass[i] * factor * pair::laminar_factor(p.mass[j], 1.0, p.rho[i], p.rho[j], r2, F, eta2);
+    csr->geo[a.k] = -p.mass[i] * factor * pair::laminar_factor(p.mass[j], 1.0, p.rho[i], p.rho[j], r2, F, inv_r2e);
     ++a.k;
   }
 
   double continuity(std::size_t i, std::size_t j, double ur, double F) const {
-    return cfg.continuity == ContinuityForm::Grenier ? pair::continuity_grenier(p.rho[i], p.mass[j], p.rho[j], ur, F)
+    return cfg.continuity == ContinuityForm::Grenier ? pair::continuity_grenier(p.rho[i], p.mass[j], in.inv_rho[j], ur, F)
                                                      : pair::continuity_classic(p.mass[j], ur, F);
   }
 
-  void pair(std::size_t i, std::size_t j, const Vec& rij, double r2, Acc& a) const {
+  [[gnu::always_inline]] void pair(std::size_t i, const Neighbour& nb, Acc& a) const {
+    const std::size_t j = nb.j;
+    const Vec& rij = nb.rij;
+    const double r2 = nb.r2, F = nb.F;
     ++a.pairs;
     const bool fi = p.kind[i] == Kind::Fluid, fj = p.kind[j] == Kind::Fluid;
-    const double r = std::sqrt(r2);
-    const double F = kernel.grad_factor(r);
     if (!fi) {  // dynamic boundary particle: continuity from its fluid neighbours only
       if (fj) a.drho += continuity(i, j, dot(p.vel[i] - p.vel[j], rij), F);
       return;
     }
+    const double inv_r2e = 1.0 / (r2 + eta2);
+    const Vec uij = p.vel[i] - p.vel[j];
+    const double ur = dot(uij, rij);
+    a.sigma = std::max(a.sigma, std::fabs(ur) * inv_r2e);
     const PhaseData& pi = phases[p.phase[i]];
     if (fj) {
       const PhaseData& pj = phases[p.phase[j]];
-      const Vec uij = p.vel[i] - p.vel[j];
-      const double ur = dot(uij, rij);
       const double rhoi = p.rho[i], rhoj = p.rho[j];
+      const double inv_rho_ij = in.inv_rho[i] * in.inv_rho[j];
       const bool interface = p.phase[i] != p.phase[j];
       // pressure (P-10) with the interface term (P-11) between different phases
-      const double R = interface ? pair::interface_term(cfg.interface_k, pi.rho0, pj.rho0, out.press[i], out.press[j], rhoi, rhoj) : 0.0;
+      const double R = interface ? pair::interface_term(cfg.interface_k, pi.rho0, pj.rho0, out.press[i], out.press[j], inv_rho_ij) : 0.0;
       double fr = cfg.pressure_gradient == PressureForm::Grenier
-                      ? pair::pressure_factor_grenier(p.mass[j], out.press[i], out.press[j], rhoi, rhoj, R, F)
-                      : pair::pressure_factor(p.mass[j], out.press[i] / (rhoi * rhoi), out.press[j] / (rhoj * rhoj), R, F);
+                      ? pair::pressure_factor_grenier(p.mass[j], out.press[i], out.press[j], inv_rho_ij, R, F)
+                      : pair::pressure_factor(p.mass[j], in.p_rho2[i], in.p_rho2[j], R, F);
       // pair viscosity (MODEL.md §6); with the implicit update the laminar term is left to
       // Simulation::implicit_viscosity and sets no time-step bound
       const double nu_ij = pair_viscosity(phases, out, i, j);
-      if (!implicit_viscosity) a.a += uij * pair::laminar_factor(p.mass[j], nu_ij, rhoi, rhoj, r2, F, eta2);
-      else store_viscous(i, j, r2, F, 1.0, a);
+      if (!implicit_viscosity) a.a += uij * pair::laminar_factor(p.mass[j], nu_ij, rhoi, rhoj, r2, F, inv_r2e);
+      else store_viscous(i, j, r2, F, inv_r2e, 1.0, a);
       a.nu = std::max(a.nu, nu_ij);
       if (cfg.artificial_alpha > 0) {
-        const double cij = 0.5 * (eos[p.phase[i]].sound_speed(rhoi) + eos[p.phase[j]].sound_speed(rhoj));
-        fr += pair::artificial_factor(p.mass[j], cfg.artificial_alpha, h, cij, 0.5 * (rhoi + rhoj), ur, r2, F, eta2);
+        const double cij = 0.5 * (in.sound[i] + in.sound[j]);
+        fr += pair::artificial_factor(p.mass[j], cfg.artificial_alpha, h, cij, 0.5 * (rhoi + rhoj), ur, F, inv_r2e);
       }
       a.a += rij * fr;
       if (cfg.sps && !pi.sediment && !pj.sediment) {  // SPS stress (P-8)
         const SymTensor& ti = out.sps[i];
         const SymTensor& tj = out.sps[j];
-        const SymTensor t{ti.xx / rhoi + tj.xx / rhoj, ti.xz / rhoi + tj.xz / rhoj, ti.zz / rhoi + tj.zz / rhoj};
+        const double ri = in.inv_rho[i], rj = in.inv_rho[j];
+        const SymTensor t{ti.xx * ri + tj.xx * rj, ti.xz * ri + tj.xz * rj, ti.zz * ri + tj.zz * rj};
         a.a += t.dot(rij) * (p.mass[j] * F);
       }
       a.drho += continuity(i, j, ur, F);
@@ -200,59 +219,53 @@ struct ForcePass {
           const TaitEOS& e = eos[p.phase[i]];
           drho -= e.density_change(e.rho0 * dot(cfg.gravity, rij));
         }
-        a.drho += pair::density_diffusion(delta_h_c0, p.mass[j] / rhoj, drho, r2, F, eta2);
+        a.drho += pair::density_diffusion(delta_h_c0, p.mass[j] * in.inv_rho[j], drho, r2, F, inv_r2e);
       }
-      if (cfg.xsph > 0) a.xsph += (p.vel[j] - p.vel[i]) * (p.mass[j] / (0.5 * (rhoi + rhoj)) * kernel.W(r));
-      a.sigma = std::max(a.sigma, std::fabs(ur) / (r2 + eta2));
+      if (cfg.xsph > 0) a.xsph += (p.vel[j] - p.vel[i]) * (p.mass[j] * 2.0 / (rhoi + rhoj) * nb.W);
       return;
     }
     // fluid i, boundary j
-    const double nu_i = out.eta[i] / p.rho[i];
+    const double nu_i = out.eta[i] * in.inv_rho[i];
     Vec uj = p.vel[j];
     if (extrapolated_bc) {
       // Wall particles carry the pressure extrapolated from the fluid (WallPressurePass) and the
       // fluid's own density (a mirror), so the pressure term of both forms reduces to
       // -V_j (P_i + P_j)/rho_i grad W: the near-wall fluid gets full kernel support.
       const double Vj = kDim == 2 ? p.spacing[j] * p.spacing[j] : std::pow(p.spacing[j], kDim);
-      const Vec uiw = p.vel[i] - p.vel[j];
-      double fr = -Vj * (out.press[i] + out.press[j]) / p.rho[i] * F;
+      double fr = -Vj * (out.press[i] + out.press[j]) * in.inv_rho[i] * F;
       if (cfg.artificial_alpha > 0)
-        fr += pair::artificial_factor(Vj * p.rho[i], cfg.artificial_alpha, h, eos[p.phase[i]].sound_speed(p.rho[i]),
-                                      p.rho[i], dot(uiw, rij), r2, F, eta2);
+        fr += pair::artificial_factor(Vj * p.rho[i], cfg.artificial_alpha, h, in.sound[i], p.rho[i], ur, F, inv_r2e);
       a.a += rij * fr;
-      a.drho_wall += p.rho[i] * Vj * dot(uiw, rij) * F;  // continuity with the moving wall
+      a.drho_wall += p.rho[i] * Vj * ur * F;  // continuity with the moving wall
     }
     if (!dynamic_bc) {
       if (!extrapolated_bc && p.layer[j] == 0) {  // repulsive force from the wall line (MODEL.md §8)
         const Vec& n = p.normal[j];
         const Vec t{{n[1], -n[0]}};
         const double psi = dot(rij, n), xi = dot(rij, t);
-        const double uperp = dot(p.vel[i] - p.vel[j], n);
-        const double c_i = eos[p.phase[i]].sound_speed(p.rho[i]);
-        a.a += n * wall.magnitude(psi, xi, uperp, c_i, p.pos[i][1], p.spacing[j]);
+        const double uperp = dot(uij, n);
+        a.a += n * wall.magnitude(psi, xi, uperp, in.sound[i], p.pos[i][1], p.spacing[j]);
       }
       if (p.no_slip[j]) {
         const double beta = no_slip_ratio(p, j, rij, cfg.dx);
         uj = p.vel[j] + (p.vel[j] - p.vel[i]) * beta;
-        if (implicit_viscosity) store_viscous(i, j, r2, F, 1.0 + beta, a);
+        if (implicit_viscosity) store_viscous(i, j, r2, F, inv_r2e, 1.0 + beta, a);
       }
     } else {  // dynamic boundary particle: pressure like a fluid particle
-      if (implicit_viscosity && p.no_slip[j]) store_viscous(i, j, r2, F, 1.0, a);
+      if (implicit_viscosity && p.no_slip[j]) store_viscous(i, j, r2, F, inv_r2e, 1.0, a);
       const double rhoi = p.rho[i], rhoj = p.rho[j];
-      double fr = pair::pressure_factor(p.mass[j], out.press[i] / (rhoi * rhoi), out.press[j] / (rhoj * rhoj), 0.0, F);
+      double fr = pair::pressure_factor(p.mass[j], in.p_rho2[i], in.p_rho2[j], 0.0, F);
       if (cfg.artificial_alpha > 0) {
-        const double cij = 0.5 * (eos[p.phase[i]].sound_speed(rhoi) + eos[0].sound_speed(rhoj));
-        fr += pair::artificial_factor(p.mass[j], cfg.artificial_alpha, h, cij, 0.5 * (rhoi + rhoj),
-                                      dot(p.vel[i] - p.vel[j], rij), r2, F, eta2);
+        const double cij = 0.5 * (in.sound[i] + in.sound[j]);
+        fr += pair::artificial_factor(p.mass[j], cfg.artificial_alpha, h, cij, 0.5 * (rhoi + rhoj), ur, F, inv_r2e);
       }
       a.a += rij * fr;
-      a.drho += continuity(i, j, dot(p.vel[i] - p.vel[j], rij), F);
+      a.drho += continuity(i, j, ur, F);
     }
     if (p.no_slip[j]) {
-      if (!implicit_viscosity) a.a += (p.vel[i] - uj) * pair::laminar_factor(p.mass[j], nu_i, p.rho[i], p.rho[j], r2, F, eta2);
+      if (!implicit_viscosity) a.a += (p.vel[i] - uj) * pair::laminar_factor(p.mass[j], nu_i, p.rho[i], p.rho[j], r2, F, inv_r2e);
       a.nu = std::max(a.nu, nu_i);
     }
-    a.sigma = std::max(a.sigma, std::fabs(dot(p.vel[i] - p.vel[j], rij)) / (r2 + eta2));
   }
 
   void end(std::size_t i, Acc& a) const {
@@ -283,14 +296,14 @@ struct ForcePass {
 void Simulation::update_rheology(std::uint32_t* neighbours) {
   Particles& p = p_;
   const std::size_t n = p.size();
-  const auto phases = phase_data(cfg_);
+  const auto& phases = phases_;
   if (need_gradient_) {
     with_kernel(cfg_.kernel, cfg_.h(), [&](const auto& kernel) {
       GradientPass<std::decay_t<decltype(kernel)>> g{p, kernel, phases, sps_, cfg_.sps, cfg_.gradient_correction,
                                                     cfg_.wall_shear && cfg_.boundary != BoundaryMethod::Dynamic,
                                                     cfg_.dx, p, neighbours};
-      if (serial_) for_each_pair(SerialPolicy{}, grid_, p.pos, g);
-      else for_each_pair(OpenMPPolicy{}, grid_, p.pos, g);
+      if (serial_) for_each_pair(SerialPolicy{}, grid_, p.pos, kernel, g);
+      else for_each_pair(OpenMPPolicy{}, grid_, p.pos, kernel, g);
     });
   }
   // Particles pass 1 skipped: Newtonian values (boundaries always, so that no stale value from
@@ -307,13 +320,18 @@ void Simulation::compute_rates(double /*t*/) {
   const auto t_start = std::chrono::steady_clock::now();
   Particles& p = p_;
   const std::size_t n = p.size();
-  // pressure from the EOS
+  // pressure from the EOS, and the per-particle inputs of the force pass
+  pair_in_.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     const bool active = p.kind[i] == Kind::Fluid || cfg_.boundary == BoundaryMethod::Dynamic;
     p.press[i] = active ? eos_[p.phase[i]].pressure(p.rho[i], p.p_background[i]) : 0.0;
     if (p.kind[i] == Kind::Boundary && cfg_.boundary == BoundaryMethod::Dynamic)
       p.press[i] = std::max(p.press[i], 0.0);  // DBC walls push, never pull
+    const double inv_rho = 1.0 / p.rho[i];
+    pair_in_.inv_rho[i] = inv_rho;
+    pair_in_.p_rho2[i] = p.press[i] * inv_rho * inv_rho;
+    pair_in_.sound[i] = eos_[p.phase[i]].sound_speed(p.rho[i]);
   }
   sigma_.resize(n);
   nu_max_.resize(n);
@@ -321,7 +339,6 @@ void Simulation::compute_rates(double /*t*/) {
   const bool implicit = cfg_.viscous_update == ViscousUpdate::Implicit;
   if (implicit) neighbour_count_.assign(n, 0);
   update_rheology(implicit && need_gradient_ ? neighbour_count_.data() : nullptr);
-  const auto phases = phase_data(cfg_);
   const double h = cfg_.h(), eta2 = 0.01 * h * h;
   with_kernel(cfg_.kernel, h, [&](const auto& kernel) {
     using K = std::decay_t<decltype(kernel)>;
@@ -342,14 +359,14 @@ void Simulation::compute_rates(double /*t*/) {
     const bool extrapolated = cfg_.boundary == BoundaryMethod::Extrapolated;
     if (extrapolated) {
       WallPressurePass<K> w{p, kernel, cfg_.gravity + cfg_.body_force, p};
-      if (serial_) for_each_pair(SerialPolicy{}, grid_, p.pos, w);
-      else for_each_pair(OpenMPPolicy{}, grid_, p.pos, w);
+      if (serial_) for_each_pair(SerialPolicy{}, grid_, p.pos, kernel, w);
+      else for_each_pair(OpenMPPolicy{}, grid_, p.pos, kernel, w);
     }
-    ForcePass<K> f{p, kernel, phases, cfg_, wall_, eos_, p, sigma_, nu_max_, pair_count_, h, eta2,
+    ForcePass<K> f{p, kernel, phases_, cfg_, wall_, eos_, pair_in_, p, sigma_, nu_max_, pair_count_, h, eta2,
                    cfg_.diffusion_delta * h * c0_, cfg_.boundary == BoundaryMethod::Dynamic, extrapolated,
                    implicit, implicit ? &csr_ : nullptr};
-    if (serial_) for_each_pair(SerialPolicy{}, grid_, p.pos, f);
-    else for_each_pair(OpenMPPolicy{}, grid_, p.pos, f);
+    if (serial_) for_each_pair(SerialPolicy{}, grid_, p.pos, kernel, f);
+    else for_each_pair(OpenMPPolicy{}, grid_, p.pos, kernel, f);
   });
 
   // time-step bounds (MODEL.md §9)

@@ -45,6 +45,7 @@ Simulation::Simulation(const Config& cfg, Particles saved, const SolverResume& r
 // are exactly those the uninterrupted run had at the same state.
 void Simulation::init(bool fresh) {
   grid_ = NeighbourGrid(cfg_.domain, cfg_.support(), cfg_.periodic_x);
+  phases_ = phase_data(cfg_);
   wall_.h = cfg_.h();
   // eps(z) of the repulsive force: by default the still-water level is the top of the fluid
   // blocks and the still depth their height, as SPHysics sets them from h_SWL.

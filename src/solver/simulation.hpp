@@ -11,6 +11,7 @@
 #include "physics/boundary_force.hpp"
 #include "physics/eos.hpp"
 #include "physics/sps.hpp"
+#include "solver/pair_physics.hpp"
 
 namespace sedsph {
 
@@ -61,6 +62,15 @@ struct ViscousCSR {
   std::vector<std::uint32_t> used, col;
   std::vector<double> geo, val, diag;
   std::vector<Vec> rhs;
+};
+
+// Per-particle quantities of one rate evaluation that every pair of the force pass needs:
+// computed once per particle, so the pair function multiplies instead of dividing.
+struct PairInputs {
+  std::vector<double> inv_rho;  // 1/rho
+  std::vector<double> p_rho2;   // P/rho^2
+  std::vector<double> sound;    // c(rho)
+  void resize(std::size_t n) { inv_rho.resize(n); p_rho2.resize(n); sound.resize(n); }
 };
 
 struct TimeStepBounds {
@@ -129,6 +139,8 @@ class Simulation {
   TimeStepBounds bounds_;
   StepTimings timings_;
   std::vector<std::uint32_t> pair_count_;  // per particle, last force pass
+  std::vector<PhaseData> phases_;  // per-phase constants, from cfg_ once
+  PairInputs pair_in_;
   std::vector<double> sigma_;   // per particle: max_j |u_ij.r_ij|/(r^2+eta^2)
   std::vector<double> nu_max_;  // per particle: largest pair kinematic viscosity
   // implicit viscous solve: neighbour counts, unknown mask, rows, conjugate-gradient vectors

@@ -14,7 +14,7 @@ struct Collect {
   struct Acc { std::set<std::uint32_t> s; };
   bool wants(std::size_t) const { return true; }
   Acc begin(std::size_t) const { return {}; }
-  void pair(std::size_t, std::size_t j, const Vec&, double, Acc& a) const { a.s.insert(static_cast<std::uint32_t>(j)); }
+  void pair(std::size_t, const Neighbour& nb, Acc& a) const { a.s.insert(nb.j); }
   void end(std::size_t i, Acc& a) const { out[i] = a.s; }
 };
 
