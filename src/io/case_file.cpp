@@ -332,7 +332,6 @@ Config build_config(const toml::table& top, const std::string& file) {
       p.eta_max = r.number("eta_max", 1e30, 0.0, 1e30, true);
       p.yield_pressure = r.choice<YieldPressure>("yield_pressure", YieldPressure::MinusBackground,
           {{"effective", YieldPressure::MinusBackground}, {"total", YieldPressure::Total}});
-      p.yield_pressure_smoothing = r.boolean("yield_pressure_smoothing", false);
       p.frozen = r.boolean("frozen", false);
     }
     r.finish();
@@ -497,7 +496,6 @@ std::string to_toml(const Config& c) {
       pt.insert("friction_angle", p.phi_deg); pt.insert("cohesion", p.cohesion); pt.insert("yield_stress", p.tau_y);
       pt.insert("shear_rate_min", p.shear_rate_min); pt.insert("eta_max", p.eta_max);
       pt.insert("yield_pressure", p.yield_pressure == YieldPressure::Total ? "total" : "effective");
-      pt.insert("yield_pressure_smoothing", p.yield_pressure_smoothing);
       pt.insert("frozen", p.frozen);
     }
     phases.push_back(pt);

@@ -35,7 +35,6 @@ struct PhaseConfig {
   double shear_rate_min = 1e-6; // 1/s, floor on |gamma_dot|
   double eta_max = 1e30;        // Pa s, viscosity cap
   YieldPressure yield_pressure = YieldPressure::MinusBackground;
-  bool yield_pressure_smoothing = false;  // p' as the kernel (Shepard) average over sediment neighbours
   bool frozen = false;          // rigid phase (fixed-bed limit)
   bool is_sediment() const { return rheology == Rheology::HBP; }
 };

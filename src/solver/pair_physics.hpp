@@ -16,7 +16,7 @@ namespace sedsph {
 struct PhaseData {
   bool sediment = false, frozen = false;
   double rho0 = 1000, nu = 1e-6, sin_phi = 0, cos_phi = 1, cohesion = 0, tau_y = 0;
-  bool yield_total = false, yield_smoothing = false;
+  bool yield_total = false;
   rheology::HBPParams hbp;
 };
 
@@ -32,7 +32,6 @@ inline std::vector<PhaseData> phase_data(const Config& cfg) {
     d.sin_phi = std::sin(phi); d.cos_phi = std::cos(phi);
     d.cohesion = p.cohesion; d.tau_y = p.tau_y;
     d.yield_total = p.yield_pressure == YieldPressure::Total;
-    d.yield_smoothing = p.yield_pressure_smoothing;
     d.hbp = {p.mu0, p.n, p.m, p.shear_rate_min, p.eta_max};
     out.push_back(d);
   }

@@ -29,7 +29,7 @@ struct GradientPass {
   Particles& out;
   std::uint32_t* neighbours;  // if set: the number of neighbours of each i (sizes the implicit solve's rows)
 
-  struct Acc { Tensor2 G, M; double wsum = 0, wsed = 0, wp = 0; std::uint32_t count = 0; };
+  struct Acc { Tensor2 G, M; double wsum = 0, wsed = 0; std::uint32_t count = 0; };
   bool wants(std::size_t i) const { return p.kind[i] == Kind::Fluid; }
   Acc begin(std::size_t) const { return {}; }
   [[gnu::always_inline]] void pair(std::size_t i, const Neighbour& nb, Acc& a) const {
@@ -53,14 +53,7 @@ struct GradientPass {
     if (!fj) return;  // the concentration C counts fluid neighbours only
     const double W = nb.W;
     a.wsum += W;
-    if (phases[p.phase[j]].sediment) {
-      a.wsed += W;
-      a.wp += W * effective_pressure(j);
-    }
-  }
-  // p' of MODEL.md §5: the total pressure (dry) or the part above the pore-water background.
-  double effective_pressure(std::size_t i) const {
-    return phases[p.phase[i]].yield_total ? out.press[i] : out.press[i] - p.p_background[i];
+    if (phases[p.phase[j]].sediment) a.wsed += W;
   }
   void end(std::size_t i, Acc& a) const {
     if (neighbours) neighbours[i] = a.count;
@@ -78,11 +71,8 @@ struct GradientPass {
     const double shear = rheology::shear_rate(a.G);
     out.shear_rate[i] = shear;
     if (ph.sediment) {
-      // With yield_pressure_smoothing, p' is the Shepard average over the particle and its
-      // sediment neighbours: the overburden without the particle-scale acoustic noise of WCSPH.
-      const double W0 = kernel.W(0.0);
-      const double p_eff = ph.yield_smoothing ? (W0 * effective_pressure(i) + a.wp) / (W0 + a.wsed)
-                                              : effective_pressure(i);
+      // p' of MODEL.md §5: the total pressure (dry) or the part above the pore-water background
+      const double p_eff = ph.yield_total ? out.press[i] : out.press[i] - p.p_background[i];
       const double ty = rheology::mohr_coulomb(p_eff, ph.sin_phi, ph.cos_phi, ph.cohesion) + ph.tau_y;
       out.tau_y[i] = ty;
       out.eta[i] = rheology::hbp_viscosity(shear, ty, ph.hbp);
