@@ -23,8 +23,11 @@ import numpy as np
 
 SEDSPH, SRC = sys.argv[1], sys.argv[2]
 CASE = os.path.join(SRC, "cases", "granular_collapse.toml")
+# The restart machinery, not the physics, is under test: the paper's softer m = 1.5 s law has a
+# 7 times longer explicit step than the case's stiff plug, which keeps this test short.
 COARSE = ["--set", "numerics.dx=0.004", "--set", "run.output_interval=0.02", "--set", "run.series_interval=0.002",
-          "--set", "run.checkpoint_interval=0.03", "--set", "run.stop_kinetic_fraction=0", "-q"]
+          "--set", "run.checkpoint_interval=0.03", "--set", "run.stop_kinetic_fraction=0",
+          "--set", "phase.0.m=1.5", "--set", "phase.0.eta_max=1000", "-q"]
 results = []
 
 
