@@ -1,8 +1,12 @@
-// Micro-benchmarks (Google Benchmark): neighbour-grid rebuild, one rate evaluation (density and
-// force loops), one whole symplectic step, on the dam-break case at dx = L/40.
+// Micro-benchmarks (Google Benchmark): neighbour-grid rebuild, the pair loop's own cost (the
+// candidate sweep with a counting interaction, with and without the kernel values), one rate
+// evaluation (density and force loops), one whole symplectic step, on the dam-break case at
+// dx = L/40.
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include "core/kernel.hpp"
+#include "core/pair_loop.hpp"
 #include "io/case_file.hpp"
 #include "solver/simulation.hpp"
 
@@ -29,6 +33,35 @@ static void BM_NeighbourRebuild(benchmark::State& st) {
   counters(st, sim);
 }
 BENCHMARK(BM_NeighbourRebuild)->Unit(benchmark::kMicrosecond);
+
+// The pair loop with an interaction that only counts: what every pass pays before its physics.
+struct CountNeighbours {
+  std::vector<std::uint32_t>& out;
+  struct Acc { std::uint32_t n = 0; double w = 0; };
+  bool wants(std::size_t) const { return true; }
+  Acc begin(std::size_t) const { return {}; }
+  void pair(std::size_t, const Neighbour& nb, Acc& a) const { ++a.n; a.w += nb.W; }
+  void end(std::size_t i, Acc& a) const { out[i] = a.n + (a.w > 1e300); }
+};
+
+static void BM_PairSweepGeometry(benchmark::State& st) {
+  Simulation& sim = dambreak();
+  std::vector<std::uint32_t> count(sim.particles().size());
+  for (auto _ : st) for_each_pair(OpenMPPolicy{}, sim.grid(), sim.particles().pos, CountNeighbours{count});
+  benchmark::DoNotOptimize(count.data());
+  counters(st, sim);
+}
+BENCHMARK(BM_PairSweepGeometry)->Unit(benchmark::kMicrosecond);
+
+static void BM_PairSweepKernel(benchmark::State& st) {
+  Simulation& sim = dambreak();
+  std::vector<std::uint32_t> count(sim.particles().size());
+  const CubicSplineKernel kernel(sim.config().h());
+  for (auto _ : st) for_each_pair(OpenMPPolicy{}, sim.grid(), sim.particles().pos, kernel, CountNeighbours{count});
+  benchmark::DoNotOptimize(count.data());
+  counters(st, sim);
+}
+BENCHMARK(BM_PairSweepKernel)->Unit(benchmark::kMicrosecond);
 
 static void BM_RateEvaluation(benchmark::State& st) {
   Simulation& sim = dambreak();
