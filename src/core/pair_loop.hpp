@@ -66,7 +66,8 @@ void for_each_pair(Policy, const NeighbourGrid& grid, const std::vector<Vec>& po
     // interaction on them in the candidates' order. The square root and the kernel's division,
     // inside the interaction, were a latency chain that kept one pair from overlapping the next.
     thread_local std::vector<Neighbour> nb;
-    if (nb.size() < candidates) nb.resize(candidates);
+    thread_local std::vector<std::uint32_t> cand;  // the sweep writes 4 bytes per candidate
+    if (nb.size() < candidates) { nb.resize(candidates); cand.resize(candidates); }
     for (std::uint32_t a = start[c]; a < start[c + 1]; ++a) {
       const std::uint32_t i = order[a];
       if (!ia.wants(i)) continue;
@@ -75,14 +76,17 @@ void for_each_pair(Policy, const NeighbourGrid& grid, const std::vector<Vec>& po
       for (int r = 0; r < nr; ++r) {
         for (std::uint32_t b = lo[r]; b < hi[r]; ++b) {
           const std::uint32_t j = order[b];
-          const Vec rij = grid.separation(xi, pos[j]);
-          const double r2 = norm2(rij);
-          nb[k].j = j; nb[k].rij = rij; nb[k].r2 = r2;
+          const double r2 = norm2(grid.separation(xi, pos[j]));
+          cand[k] = j;
           k += static_cast<std::size_t>((r2 < support2) & (j != i));
         }
       }
       Neighbour* n = nb.data();
       for (std::size_t q = 0; q < k; ++q) {
+        const std::uint32_t j = cand[q];
+        n[q].j = j;
+        n[q].rij = grid.separation(xi, pos[j]);
+        n[q].r2 = norm2(n[q].rij);
         const double r = std::sqrt(n[q].r2);
         n[q].r = r;
         n[q].F = kernel.grad_factor(r);
