@@ -47,7 +47,7 @@ bench: build
 	$(BUILD)/bench/sedsph_micro_bench --benchmark_out=$(BUILD)/micro_bench.json --benchmark_out_format=json
 	$(PY) bench/run_cases.py --sedsph $(BUILD)/sedsph --json $(BUILD)/case_bench.json
 
-# The comparison cases to the issue's end times (DualSPHysics case about 15 min on 2 cores).
+# The comparison cases to the issue's end times (the DualSPHysics case took 17 min on 2 cores).
 bench-full: build
 	$(PY) bench/run_cases.py --sedsph $(BUILD)/sedsph --json $(BUILD)/case_bench_full.json --threads 2 --full \
 	  --only sphysics_case1 dsph_val2d
