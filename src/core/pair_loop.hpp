@@ -60,11 +60,10 @@ void for_each_pair(Policy, const NeighbourGrid& grid, const std::vector<Vec>& po
     }
     std::size_t candidates = 0;
     for (int r = 0; r < nr; ++r) candidates += hi[r] - lo[r];
-    // Two sweeps per i. The first gathers the neighbours without a branch on the distance (two
-    // thirds of a 3x3 stencil's candidates are rejected) and evaluates r, W and F in a loop with
-    // no dependence between iterations, which the compiler vectorises; the second runs the
-    // interaction on them in the candidates' order. The square root and the kernel's division,
-    // inside the interaction, were a latency chain that kept one pair from overlapping the next.
+    // Three sweeps per i: the candidates are tested without a branch on the distance (two thirds
+    // of a 3x3 stencil's candidates are rejected) and only the index of an accepted one is kept;
+    // then r_ij, r, F and W of the accepted ones are computed, once for the interaction's terms;
+    // then the interaction runs on them, in the candidates' order (docs/PERFORMANCE.md).
     thread_local std::vector<Neighbour> nb;
     thread_local std::vector<std::uint32_t> cand;  // the sweep writes 4 bytes per candidate
     if (nb.size() < candidates) { nb.resize(candidates); cand.resize(candidates); }

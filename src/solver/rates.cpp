@@ -16,10 +16,8 @@ namespace sedsph {
 
 namespace {
 
-template <class K>
 struct GradientPass {
   const Particles& p;
-  const K& kernel;
   const std::vector<PhaseData>& phases;
   const SPSModel& sps;
   bool use_sps;
@@ -88,10 +86,8 @@ struct GradientPass {
 // Pressure of the wall particles for the extrapolated boundary (Adami, Hu & Adams 2012):
 // P_w = (sum_f P_f W_wf + (g + f_body) . sum_f rho_f r_wf W_wf) / sum_f W_wf, the fluid's pressure
 // carried hydrostatically to the wall particle; clamped at zero so walls never pull on the fluid.
-template <class K>
 struct WallPressurePass {
   const Particles& p;
-  const K& kernel;
   Vec g;
   Particles& out;
 
@@ -122,10 +118,8 @@ struct CountPass {
   void end(std::size_t i, Acc& a) const { count[i] = a.n; }
 };
 
-template <class K>
 struct ForcePass {
   const Particles& p;
-  const K& kernel;
   const std::vector<PhaseData>& phases;
   const Config& cfg;
   const RepulsiveWall& wall;
@@ -289,7 +283,7 @@ void Simulation::update_rheology(std::uint32_t* neighbours) {
   const auto& phases = phases_;
   if (need_gradient_) {
     with_kernel(cfg_.kernel, cfg_.h(), [&](const auto& kernel) {
-      GradientPass<std::decay_t<decltype(kernel)>> g{p, kernel, phases, sps_, cfg_.sps, cfg_.gradient_correction,
+      GradientPass g{p, phases, sps_, cfg_.sps, cfg_.gradient_correction,
                                                     cfg_.wall_shear && cfg_.boundary != BoundaryMethod::Dynamic,
                                                     cfg_.dx, p, neighbours};
       if (serial_) for_each_pair(SerialPolicy{}, grid_, p.pos, kernel, g);
@@ -331,7 +325,6 @@ void Simulation::compute_rates(double /*t*/) {
   update_rheology(implicit && need_gradient_ ? neighbour_count_.data() : nullptr);
   const double h = cfg_.h(), eta2 = 0.01 * h * h;
   with_kernel(cfg_.kernel, h, [&](const auto& kernel) {
-    using K = std::decay_t<decltype(kernel)>;
     if (implicit) {  // rows of the implicit viscous system, sized by the neighbour counts
       if (!need_gradient_) {
         CountPass c{p, neighbour_count_};
@@ -348,11 +341,11 @@ void Simulation::compute_rates(double /*t*/) {
     }
     const bool extrapolated = cfg_.boundary == BoundaryMethod::Extrapolated;
     if (extrapolated) {
-      WallPressurePass<K> w{p, kernel, cfg_.gravity + cfg_.body_force, p};
+      WallPressurePass w{p, cfg_.gravity + cfg_.body_force, p};
       if (serial_) for_each_pair(SerialPolicy{}, grid_, p.pos, kernel, w);
       else for_each_pair(OpenMPPolicy{}, grid_, p.pos, kernel, w);
     }
-    ForcePass<K> f{p, kernel, phases_, cfg_, wall_, eos_, pair_in_, p, sigma_, nu_max_, pair_count_, h, eta2,
+    ForcePass f{p, phases_, cfg_, wall_, eos_, pair_in_, p, sigma_, nu_max_, pair_count_, h, eta2,
                    cfg_.diffusion_delta * h * c0_, cfg_.boundary == BoundaryMethod::Dynamic, extrapolated,
                    implicit, implicit ? &csr_ : nullptr};
     if (serial_) for_each_pair(SerialPolicy{}, grid_, p.pos, kernel, f);

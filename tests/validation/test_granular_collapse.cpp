@@ -25,14 +25,8 @@ TEST(GranularCollapse, StopsWithAMotionlessRegionAtTheBackWall) {
   Simulation sim(cfg);
   const std::size_t n0 = sim.particles().size();
   double ke_peak = 0, ke = 0;
-  const auto kinetic = [](const Particles& p) {
-    double ke = 0;
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (p.is_fluid(i)) ke += 0.5 * p.mass[i] * norm2(p.vel[i]);
-    return ke;
-  };
   validation::run_until(sim, 10 * tstar, [&](const Simulation& s) {
-    ke = kinetic(s.particles());
+    ke = s.stats().kinetic_energy;
     ke_peak = std::max(ke_peak, ke);
   });
   const Particles& p = sim.particles();
