@@ -29,7 +29,7 @@ void counters(benchmark::State& st, const Simulation& sim) {
 
 static void BM_NeighbourRebuild(benchmark::State& st) {
   Simulation& sim = dambreak();
-  for (auto _ : st) sim.sort_and_bin();
+  for (auto _ : st) sim.rebuild_neighbours();
   counters(st, sim);
 }
 BENCHMARK(BM_NeighbourRebuild)->Unit(benchmark::kMicrosecond);
@@ -47,7 +47,7 @@ struct CountNeighbours {
 static void BM_PairSweepGeometry(benchmark::State& st) {
   Simulation& sim = dambreak();
   std::vector<std::uint32_t> count(sim.particles().size());
-  for (auto _ : st) for_each_pair(OpenMPPolicy{}, sim.grid(), sim.particles().pos, CountNeighbours{count});
+  for (auto _ : st) for_each_pair(OpenMPPolicy{}, sim.neighbours(), sim.particles().pos, CountNeighbours{count});
   benchmark::DoNotOptimize(count.data());
   counters(st, sim);
 }
@@ -57,7 +57,7 @@ static void BM_PairSweepKernel(benchmark::State& st) {
   Simulation& sim = dambreak();
   std::vector<std::uint32_t> count(sim.particles().size());
   const CubicSplineKernel kernel(sim.config().h());
-  for (auto _ : st) for_each_pair(OpenMPPolicy{}, sim.grid(), sim.particles().pos, kernel, CountNeighbours{count});
+  for (auto _ : st) for_each_pair(OpenMPPolicy{}, sim.neighbours(), sim.particles().pos, kernel, CountNeighbours{count});
   benchmark::DoNotOptimize(count.data());
   counters(st, sim);
 }

@@ -20,7 +20,7 @@ struct CountPass {
 
 std::vector<int> fluid_neighbour_counts(const Simulation& sim) {
   std::vector<int> out(sim.particles().size(), 0);
-  for_each_pair(OpenMPPolicy{}, sim.grid(), sim.particles().pos, CountPass{sim.particles(), out});
+  for_each_pair(OpenMPPolicy{}, sim.neighbours(), sim.particles().pos, CountPass{sim.particles(), out});
   return out;
 }
 

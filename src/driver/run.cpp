@@ -274,7 +274,8 @@ std::string performance_report(const Simulation& sim, double wall, const std::st
   std::ostringstream js;
   js << std::setprecision(6) << "{\n  \"particles\": " << sim.particles().size() << ",\n  \"steps\": "
      << sim.step_count() << ",\n  \"threads\": " << omp_get_max_threads() << ",\n  \"wall_s\": " << wall
-     << ",\n  \"neighbour_search_s\": " << t.neighbours << ",\n  \"rate_evaluation_s\": " << t.rates
+     << ",\n  \"neighbour_search_s\": " << t.neighbours << ",\n  \"neighbour_list_builds\": " << t.list_builds
+     << ",\n  \"rate_evaluation_s\": " << t.rates
      << ",\n  \"implicit_viscosity_s\": " << t.viscous << ",\n  \"implicit_solves\": " << t.viscous_solves
      << ",\n  \"implicit_iterations\": " << t.viscous_iterations << ",\n  \"implicit_unconverged\": " << t.viscous_unconverged
      << ",\n  \"integration_s\": " << t.integration << ",\n  \"output_and_other_s\": " << wall - steps
@@ -285,7 +286,7 @@ std::string performance_report(const Simulation& sim, double wall, const std::st
   auto pct = [&](double x) { return wall > 0 ? 100.0 * x / wall : 0.0; };
   std::ostringstream os;
   os << std::fixed << std::setprecision(1) << "time: neighbour search " << t.neighbours << " s (" << pct(t.neighbours)
-     << " %), rate evaluation " << t.rates << " s (" << pct(t.rates) << " %), "
+     << " %, " << t.list_builds << " list builds), rate evaluation " << t.rates << " s (" << pct(t.rates) << " %), "
      << (t.viscous_solves ? "implicit viscosity " + fixed1(t.viscous) + " s (" + fixed1(pct(t.viscous)) + " %, " +
                                 std::to_string(t.viscous_iterations / t.viscous_solves) + " CG iterations per solve" +
                                 (t.viscous_unconverged ? ", " + std::to_string(t.viscous_unconverged) + " solves hit the iteration cap" : std::string()) + "), "
@@ -378,6 +379,7 @@ int run_case(const Config& cfg, const RunOptions& opt) {
       out->frame(sim);
     }
     auto save_checkpoint = [&] {
+      sim.rebuild_neighbours();  // a restart starts from a fresh list: so does the run from here
       rs.time = sim.time(); rs.dt = sim.dt(); rs.step = sim.step_count();
       rs.escaped = sim.escaped(); rs.initial_fluid = sim.initial_fluid();
       rs.dt_limit = static_cast<std::uint32_t>(sim.dt_limit());

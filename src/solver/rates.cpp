@@ -286,8 +286,8 @@ void Simulation::update_rheology(std::uint32_t* neighbours) {
       GradientPass g{p, phases, sps_, cfg_.sps, cfg_.gradient_correction,
                                                     cfg_.wall_shear && cfg_.boundary != BoundaryMethod::Dynamic,
                                                     cfg_.dx, p, neighbours};
-      if (serial_) for_each_pair(SerialPolicy{}, grid_, p.pos, kernel, g);
-      else for_each_pair(OpenMPPolicy{}, grid_, p.pos, kernel, g);
+      if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, g);
+      else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, g);
     });
   }
   // Particles pass 1 skipped: Newtonian values (boundaries always, so that no stale value from
@@ -328,8 +328,8 @@ void Simulation::compute_rates(double /*t*/) {
     if (implicit) {  // rows of the implicit viscous system, sized by the neighbour counts
       if (!need_gradient_) {
         CountPass c{p, neighbour_count_};
-        if (serial_) for_each_pair(SerialPolicy{}, grid_, p.pos, c);
-        else for_each_pair(OpenMPPolicy{}, grid_, p.pos, c);
+        if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, c);
+        else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, c);
       }
       csr_.offset.resize(n + 1);
       csr_.offset[0] = 0;
@@ -342,14 +342,14 @@ void Simulation::compute_rates(double /*t*/) {
     const bool extrapolated = cfg_.boundary == BoundaryMethod::Extrapolated;
     if (extrapolated) {
       WallPressurePass w{p, cfg_.gravity + cfg_.body_force, p};
-      if (serial_) for_each_pair(SerialPolicy{}, grid_, p.pos, kernel, w);
-      else for_each_pair(OpenMPPolicy{}, grid_, p.pos, kernel, w);
+      if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, w);
+      else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, w);
     }
     ForcePass f{p, phases_, cfg_, wall_, eos_, pair_in_, p, sigma_, nu_max_, pair_count_, h, eta2,
                    cfg_.diffusion_delta * h * c0_, cfg_.boundary == BoundaryMethod::Dynamic, extrapolated,
                    implicit, implicit ? &csr_ : nullptr};
-    if (serial_) for_each_pair(SerialPolicy{}, grid_, p.pos, kernel, f);
-    else for_each_pair(OpenMPPolicy{}, grid_, p.pos, kernel, f);
+    if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, f);
+    else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, f);
   });
 
   // time-step bounds (MODEL.md §9)

@@ -10,6 +10,10 @@
 namespace sedsph {
 
 namespace {
+// The neighbour list's margin beyond the support, as a fraction of it (docs/PERFORMANCE.md):
+// a larger one means longer lists, a smaller one more frequent rebuilds.
+constexpr double kNeighbourSkin = 0.1;
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -44,7 +48,7 @@ Simulation::Simulation(const Config& cfg, Particles saved, const SolverResume& r
 // Shared set-up; a restart takes its counters from the checkpoint, so the rates evaluated here
 // are exactly those the uninterrupted run had at the same state.
 void Simulation::init(bool fresh) {
-  grid_ = NeighbourGrid(cfg_.domain, cfg_.support(), cfg_.periodic_x);
+  neighbours_ = NeighbourList(cfg_.domain, cfg_.support(), kNeighbourSkin * cfg_.support(), cfg_.periodic_x);
   phases_ = phase_data(cfg_);
   wall_.h = cfg_.h();
   // eps(z) of the repulsive force: by default the still-water level is the top of the fluid
@@ -66,17 +70,25 @@ void Simulation::init(bool fresh) {
   if (fresh)
     for (std::size_t i = 0; i < p_.size(); ++i) initial_fluid_ += p_.is_fluid(i);
   remove_escaped();
-  sort_and_bin();
+  update_neighbours(true);
   compute_rates(time_);
   if (fresh) dt_ = next_dt(bounds_, limit_);
 }
 
-void Simulation::sort_and_bin() {
+void Simulation::update_neighbours(bool force) {
   const auto t0 = std::chrono::steady_clock::now();
-  const auto& order = grid_.build(p_.pos);
-  p_.permute(order);
-  grid_.build(p_.pos);  // identity order now: cell ranges are contiguous in memory
+  if (force || neighbours_stale_ || !neighbours_.valid(p_.pos)) {
+    p_.permute(neighbours_.sort_order(p_.pos));  // neighbours close in memory
+    neighbours_.build(p_.pos, !serial_);
+    neighbours_stale_ = false;
+    ++timings_.list_builds;
+  }
   timings_.neighbours += seconds_since(t0);
+}
+
+void Simulation::rebuild_neighbours() {
+  update_neighbours(true);
+  compute_rates(time_);
 }
 
 double Simulation::next_dt(const TimeStepBounds& b, DtLimit& limit) const {
@@ -125,18 +137,14 @@ double Simulation::step() {
     if (p.kind[i] == Kind::Fluid) {
       p.rho[i] = p.rho0[i] + 0.5 * dt * p.drho[i];
       p.pos[i] = p.pos0[i] + (p.vel0[i] + p.xsph[i]) * (0.5 * dt);
-      grid_.wrap(p.pos[i]);
+      neighbours_.wrap(p.pos[i]);
     } else if (dbc) {
       p.rho[i] = std::max(p.rho0[i] + 0.5 * dt * p.drho[i], eos_[p.phase[i]].rho0);
     }
   }
   move_boundaries(time_, time_ + 0.5 * dt);
   remove_escaped();
-  {
-    const auto t0 = std::chrono::steady_clock::now();
-    grid_.build(p.pos);
-    timings_.neighbours += seconds_since(t0);
-  }
+  update_neighbours(false);
   compute_rates(time_ + 0.5 * dt);
   TimeStepBounds b1 = bounds_;
   const std::size_t n1 = p.size();
@@ -150,7 +158,7 @@ double Simulation::step() {
   for (std::size_t i = 0; i < n1; ++i) {
     if (p.kind[i] == Kind::Fluid) {
       p.pos[i] = p.pos0[i] + (p.vel0[i] + p.vel[i]) * (0.5 * dt) + p.xsph[i] * dt;
-      grid_.wrap(p.pos[i]);
+      neighbours_.wrap(p.pos[i]);
       const double eps = -p.drho[i] / p.rho[i] * dt;
       p.rho[i] = p.rho0[i] * (2.0 - eps) / (2.0 + eps);
     } else if (dbc) {
@@ -163,7 +171,7 @@ double Simulation::step() {
   ++steps_;
   remove_escaped();
   validate_state();
-  sort_and_bin();
+  update_neighbours(false);
   compute_rates(time_);
   // SPHysics2D takes the smaller of the bounds found in the evaluations of the step.
   TimeStepBounds bmin{std::min({b0.force, b1.force, bounds_.force}), std::min({b0.courant, b1.courant, bounds_.courant}),
@@ -202,6 +210,7 @@ void Simulation::remove_escaped() {
     if (p_.kind[i] == Kind::Fluid && !cfg_.domain.contains(p_.pos[i])) { flag[i] = 1; ++count; }
   if (!count) return;
   p_.remove_if_flagged(flag);
+  neighbours_stale_ = true;
   escaped_ += count;
   if (initial_fluid_ && static_cast<double>(escaped_) > cfg_.max_escape_fraction * initial_fluid_) {
     std::ostringstream os;

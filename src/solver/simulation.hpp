@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/neighbour_grid.hpp"
+#include "core/neighbour_list.hpp"
 #include "core/particles.hpp"
 #include "io/config.hpp"
 #include "physics/boundary_force.hpp"
@@ -43,7 +43,8 @@ struct SolverResume {
 
 // Where the time of the steps goes (for the benchmarks and the run log).
 struct StepTimings {
-  double neighbours = 0;    // s: cell sort and grid rebuilds
+  double neighbours = 0;    // s: validity checks, cell sorts and neighbour-list rebuilds
+  long list_builds = 0;     // neighbour-list rebuilds (each with a cell sort)
   double rates = 0;         // s: the neighbour passes (gradient, wall pressure, forces)
   double integration = 0;   // s: the rest of step(): updates, moving walls, checks
   std::uint64_t pairs = 0;  // fluid-particle pair interactions summed over all force passes
@@ -100,14 +101,16 @@ class Simulation {
   const Config& config() const { return cfg_; }
   Particles& particles() { return p_; }
   const Particles& particles() const { return p_; }
-  const NeighbourGrid& grid() const { return grid_; }
+  const NeighbourList& neighbours() const { return neighbours_; }
   const std::vector<TaitEOS>& eos() const { return eos_; }
   double sound_speed() const { return c0_; }
   Stats stats() const;
   // Use the serial loop policy instead of OpenMP (tests compare the two).
   void set_serial(bool s) { serial_ = s; }
-  // Sort particles by cell and rebuild the neighbour grid (also done at every step).
-  void sort_and_bin();
+  // Sort particles by cell, rebuild the neighbour list and evaluate the rates again: what a run
+  // does before it writes a checkpoint, so that a restart (which starts from a fresh list)
+  // continues bit for bit. The steps rebuild the list only when it is no longer valid.
+  void rebuild_neighbours();
 
   // Per-evaluation time-step bounds (MODEL.md §9), from the last compute_rates().
   TimeStepBounds bounds() const { return bounds_; }
@@ -118,6 +121,8 @@ class Simulation {
   void validate_state() const;
   void move_boundaries(double t_from, double t_to);
   void remove_escaped();
+  // Rebuild the neighbour list (with a cell sort) if it is not valid for the positions, or always.
+  void update_neighbours(bool force);
   double next_dt(const TimeStepBounds& b, DtLimit& limit) const;
   // Pass 1 of compute_rates: shear rate, viscosity, yield stress, SPS stress, concentration.
   // With neighbours set, also counts each particle's neighbours into it.
@@ -126,7 +131,8 @@ class Simulation {
 
   Config cfg_;
   Particles p_;
-  NeighbourGrid grid_;
+  NeighbourList neighbours_;
+  bool neighbours_stale_ = true;  // particles removed since the last build
   std::vector<TaitEOS> eos_;
   RepulsiveWall wall_;
   SPSModel sps_;

@@ -1,6 +1,8 @@
-// The cell-list pair loop visits exactly the pairs of the O(N^2) brute force (STYLE.md §5).
+// The neighbour-list pair loop visits exactly the pairs of the O(N^2) brute force (STYLE.md §5),
+// also after the particles have moved, as long as the list says it is valid.
 #include <gtest/gtest.h>
 
+#include <numbers>
 #include <random>
 #include <set>
 
@@ -18,17 +20,21 @@ struct Collect {
   void end(std::size_t i, Acc& a) const { out[i] = a.s; }
 };
 
-void compare(bool periodic) {
-  std::mt19937 rng(42);
+std::vector<Vec> random_set(unsigned seed) {
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> ux(0.0, 1.0), uz(0.0, 0.5);
   std::vector<Vec> pos(3000);
   for (auto& p : pos) p = Vec{{ux(rng), uz(rng)}};
-  Box box{Vec{{0.0, 0.0}}, Vec{{1.0, 0.5}}};
-  NeighbourGrid grid(box, 0.05, periodic);
-  grid.build(pos);
+  return pos;
+}
+
+const Box kBox{Vec{{0.0, 0.0}}, Vec{{1.0, 0.5}}};
+
+// The list's pairs against the brute force's for the same positions.
+void expect_brute_force_pairs(const NeighbourList& list, const std::vector<Vec>& pos, bool periodic) {
   std::vector<std::set<std::uint32_t>> fast(pos.size()), brute(pos.size());
-  for_each_pair(OpenMPPolicy{}, grid, pos, Collect{fast});
-  for_each_pair_brute_force(grid, pos, Collect{brute});
+  for_each_pair(OpenMPPolicy{}, list, pos, Collect{fast});
+  for_each_pair_brute_force(list, pos, Collect{brute});
   std::size_t pairs = 0;
   for (std::size_t i = 0; i < pos.size(); ++i) {
     EXPECT_EQ(fast[i], brute[i]) << "particle " << i;
@@ -42,10 +48,46 @@ void compare(bool periodic) {
     EXPECT_TRUE(seam);
   }
 }
+
+void compare(bool periodic) {
+  auto pos = random_set(42);
+  NeighbourList list(kBox, 0.05, 0.005, periodic);
+  list.build(pos, true);
+  EXPECT_TRUE(list.valid(pos));
+  expect_brute_force_pairs(list, pos, periodic);
+}
+
+// Every particle moved by just under skin/2 in a random direction: the list is still valid and
+// still gives exactly the brute-force pairs of the new positions (pairs entered and left).
+void moved(bool periodic) {
+  auto pos = random_set(3);
+  const double skin = 0.01;
+  NeighbourList list(kBox, 0.05, skin, periodic);
+  list.build(pos, false);
+  std::vector<std::set<std::uint32_t>> before(pos.size()), after(pos.size());
+  for_each_pair_brute_force(list, pos, Collect{before});
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> angle(0.0, 2.0 * std::numbers::pi);
+  for (auto& x : pos) {
+    const double a = angle(rng);
+    x += Vec{{0.499 * skin * std::cos(a), 0.499 * skin * std::sin(a)}};
+    list.wrap(x);
+  }
+  ASSERT_TRUE(list.valid(pos));
+  expect_brute_force_pairs(list, pos, periodic);
+  for_each_pair_brute_force(list, pos, Collect{after});
+  EXPECT_NE(before, after);  // the motion changed who is a neighbour of whom
+  pos[17][1] += 0.502 * skin;  // one particle beyond skin/2: no longer valid
+  EXPECT_FALSE(list.valid(pos));
+  pos.pop_back();  // another set of particles: not valid either
+  EXPECT_FALSE(list.valid(pos));
+}
 }  // namespace
 
-TEST(NeighbourGrid, EqualsBruteForceOnRandomSet) { compare(false); }
-TEST(NeighbourGrid, EqualsBruteForceOnPeriodicSet) { compare(true); }
+TEST(NeighbourList, EqualsBruteForceOnRandomSet) { compare(false); }
+TEST(NeighbourList, EqualsBruteForceOnPeriodicSet) { compare(true); }
+TEST(NeighbourList, ExactWhileValidAfterMotion) { moved(false); }
+TEST(NeighbourList, ExactWhileValidAfterMotionPeriodic) { moved(true); }
 
 TEST(NeighbourGrid, SortedOrderIsAPermutation) {
   std::mt19937 rng(7);

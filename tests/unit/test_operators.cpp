@@ -102,7 +102,7 @@ void perturb(Simulation& sim, unsigned seed) {
     p.vel[i] = Vec{{u(rng), u(rng)}};
     p.rho[i] *= 1.0 + 0.005 * u(rng);
   }
-  sim.sort_and_bin();
+  sim.rebuild_neighbours();
 }
 
 void check_momentum(Simulation& sim) {

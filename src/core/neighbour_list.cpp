@@ -1,0 +1,83 @@
+#include "core/neighbour_list.hpp"
+
+#include <algorithm>
+
+namespace sedsph {
+
+NeighbourList::NeighbourList(const Box& domain, double support, double skin, bool periodic_x)
+    : support_(support), skin_(std::max(0.0, skin)) {
+  if (periodic_x) {
+    const double third = (domain.max[0] - domain.min[0]) / 3.0;
+    skin_ = std::max(0.0, std::min(skin_, third - support));
+  }
+  grid_ = NeighbourGrid(domain, support + skin_, periodic_x);
+}
+
+namespace {
+// f(i, j) for every ordered pair closer than the grid's cell support, in cell order of j.
+template <class F>
+void sweep_cells(const NeighbourGrid& grid, const std::vector<Vec>& pos, bool parallel, F&& f) {
+  const int nx = grid.cells_x(), nz = grid.cells_z();
+  const double radius2 = grid.support() * grid.support();
+  const auto& order = grid.order();
+  const auto& start = grid.cell_start();
+#pragma omp parallel for schedule(dynamic, 16) if (parallel)
+  for (int c = 0; c < nx * nz; ++c) {
+    const int cx = c % nx, cz = c / nx;
+    std::uint32_t lo[9], hi[9];
+    int nr = 0;
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int z = cz + dz;
+      if (z < 0 || z >= nz) continue;
+      for (int dx = -1; dx <= 1; ++dx) {
+        int x = cx + dx;
+        if (x < 0 || x >= nx) {
+          if (!grid.periodic_x()) continue;
+          x = (x + nx) % nx;
+        }
+        const int nc = z * nx + x;
+        if (start[nc] == start[nc + 1]) continue;
+        lo[nr] = start[nc]; hi[nr] = start[nc + 1]; ++nr;
+      }
+    }
+    for (std::uint32_t a = start[c]; a < start[c + 1]; ++a) {
+      const std::uint32_t i = order[a];
+      const Vec xi = pos[i];
+      for (int r = 0; r < nr; ++r)
+        for (std::uint32_t b = lo[r]; b < hi[r]; ++b) {
+          const std::uint32_t j = order[b];
+          if (j != i && norm2(grid.separation(xi, pos[j])) < radius2) f(i, j);
+        }
+    }
+  }
+}
+}  // namespace
+
+void NeighbourList::build(const std::vector<Vec>& pos, bool parallel) {
+  const std::size_t n = pos.size();
+  grid_.build(pos);
+  // Two sweeps, count then fill: each list lands at the same place whatever the threads.
+  offset_.assign(n + 1, 0);
+  sweep_cells(grid_, pos, parallel, [&](std::uint32_t i, std::uint32_t) { ++offset_[i + 1]; });
+  longest_ = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    longest_ = std::max(longest_, offset_[i + 1]);
+    offset_[i + 1] += offset_[i];
+  }
+  index_.resize(offset_[n]);
+  std::vector<std::uint32_t> fill(offset_.begin(), offset_.end() - 1);
+  sweep_cells(grid_, pos, parallel, [&](std::uint32_t i, std::uint32_t j) { index_[fill[i]++] = j; });
+  built_at_ = pos;
+}
+
+bool NeighbourList::valid(const std::vector<Vec>& pos) const {
+  if (pos.size() != built_at_.size()) return false;
+  const double limit2 = 0.25 * skin_ * skin_;
+  const std::size_t n = pos.size();
+  bool ok = true;
+#pragma omp parallel for reduction(&& : ok) schedule(static)
+  for (std::size_t i = 0; i < n; ++i) ok = ok && norm2(grid_.separation(pos[i], built_at_[i])) <= limit2;  // NaN: false
+  return ok;
+}
+
+}  // namespace sedsph

@@ -1,0 +1,48 @@
+// Verlet neighbour list: for each particle, the particles within support + skin of it, found
+// through the cell grid. The pair loop filters the list by the support at every evaluation, so
+// the list stays exact while no particle has moved more than skin/2 since it was built: a
+// rebuild (and the cell sort that goes with it) is needed every few steps instead of at every
+// evaluation, and each evaluation tests about a third of the candidates of a 3x3 cell stencil.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "core/neighbour_grid.hpp"
+
+namespace sedsph {
+
+class NeighbourList {
+ public:
+  NeighbourList() = default;
+  // skin: the list's margin beyond the support (m). With periodic x it is reduced, if need be,
+  // so that the grid keeps the three cells across the period that the minimum image needs.
+  NeighbourList(const Box& domain, double support, double skin, bool periodic_x);
+
+  // The permutation that sorts pos by cell (new i <- old perm[i]); apply it, then build().
+  const std::vector<std::uint32_t>& sort_order(const std::vector<Vec>& pos) { return grid_.build(pos); }
+  // Lists for these positions (in the order of pos, which should be sorted by cell).
+  void build(const std::vector<Vec>& pos, bool parallel);
+  // True while the list is exact for pos: same particles, each within skin/2 of its position
+  // at the build (two particles then approach each other by at most the skin).
+  bool valid(const std::vector<Vec>& pos) const;
+
+  std::size_t size() const { return built_at_.size(); }
+  double support() const { return support_; }
+  double skin() const { return skin_; }
+  // Particle i's list is indices()[offsets()[i] .. offsets()[i+1]), in cell order.
+  const std::vector<std::uint32_t>& offsets() const { return offset_; }
+  const std::vector<std::uint32_t>& indices() const { return index_; }
+  std::uint32_t longest() const { return longest_; }
+  Vec separation(const Vec& xi, const Vec& xj) const { return grid_.separation(xi, xj); }
+  void wrap(Vec& x) const { grid_.wrap(x); }
+  const Box& domain() const { return grid_.domain(); }
+
+ private:
+  NeighbourGrid grid_;  // cells at least support + skin wide
+  double support_ = 0, skin_ = 0;
+  std::vector<std::uint32_t> offset_{0}, index_;
+  std::uint32_t longest_ = 0;
+  std::vector<Vec> built_at_;
+};
+
+}  // namespace sedsph
