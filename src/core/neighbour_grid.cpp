@@ -6,7 +6,7 @@
 namespace sedsph {
 
 NeighbourGrid::NeighbourGrid(const Box& domain, double support, bool periodic_x)
-    : domain_(domain), support_(support), periodic_x_(periodic_x) {
+    : domain_(domain), support_(support), periodic_x_(periodic_x), rows_(periodic_x) {
   const double lx = domain.max[0] - domain.min[0], lz = domain.max[1] - domain.min[1];
   nx_ = std::max(1, static_cast<int>(std::floor(lx / support)));
   nz_ = std::max(1, static_cast<int>(std::floor(lz / support)));
@@ -25,7 +25,7 @@ int NeighbourGrid::cell_of(const Vec& x) const {
   int cz = static_cast<int>((x[1] - domain_.min[1]) / cell_size_z_);
   cx = std::clamp(cx, 0, nx_ - 1);
   cz = std::clamp(cz, 0, nz_ - 1);
-  return cz * nx_ + cx;
+  return cell_index(cx, cz);
 }
 
 const std::vector<std::uint32_t>& NeighbourGrid::build(const std::vector<Vec>& pos) {

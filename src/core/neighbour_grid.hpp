@@ -1,6 +1,9 @@
 // Cell-linked list with particles sorted by cell and cell-start offsets (STYLE.md §4).
 // Cells are at least one kernel support wide, so a particle's neighbours lie in the 3x3 block
 // of cells around its own. Optional periodicity along x (minimum-image separation).
+// Cells are numbered along stripes: columns of cells (x = const), or rows (z = const) when x is
+// periodic, so that the neighbours later in the sorted order lie in the same or the next stripe
+// (the pair loop's colouring, core/pair_loop.hpp, relies on it).
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -40,6 +43,12 @@ class NeighbourGrid {
 
   int cells_x() const { return nx_; }
   int cells_z() const { return nz_; }
+  int cell_index(int cx, int cz) const { return rows_ ? cz * nx_ + cx : cx * nz_ + cz; }
+  int cell_x(int c) const { return rows_ ? c % nx_ : c / nz_; }
+  int cell_z(int c) const { return rows_ ? c / nx_ : c % nz_; }
+  // Stripe s holds cells [s * cells_per_stripe(), (s + 1) * cells_per_stripe()).
+  int stripes() const { return rows_ ? nz_ : nx_; }
+  int cells_per_stripe() const { return rows_ ? nx_ : nz_; }
   double support() const { return support_; }
   bool periodic_x() const { return periodic_x_; }
   const Box& domain() const { return domain_; }
@@ -52,6 +61,7 @@ class NeighbourGrid {
   Box domain_{};
   double support_ = 0, cell_size_x_ = 0, cell_size_z_ = 0, period_ = 0, inv_period_ = 0;
   bool periodic_x_ = false;
+  bool rows_ = false;  // stripes are rows (periodic x) or columns
   int nx_ = 0, nz_ = 0;
   std::vector<std::uint32_t> order_, cell_start_, cell_of_particle_;
 };

@@ -1,6 +1,7 @@
 #include "core/neighbour_list.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace sedsph {
 
@@ -23,7 +24,7 @@ void sweep_cells(const NeighbourGrid& grid, const std::vector<Vec>& pos, bool pa
   const auto& start = grid.cell_start();
 #pragma omp parallel for schedule(dynamic, 16) if (parallel)
   for (int c = 0; c < nx * nz; ++c) {
-    const int cx = c % nx, cz = c / nx;
+    const int cx = grid.cell_x(c), cz = grid.cell_z(c);
     std::uint32_t lo[9], hi[9];
     int nr = 0;
     for (int dz = -1; dz <= 1; ++dz) {
@@ -35,7 +36,7 @@ void sweep_cells(const NeighbourGrid& grid, const std::vector<Vec>& pos, bool pa
           if (!grid.periodic_x()) continue;
           x = (x + nx) % nx;
         }
-        const int nc = z * nx + x;
+        const int nc = grid.cell_index(x, z);
         if (start[nc] == start[nc + 1]) continue;
         lo[nr] = start[nc]; hi[nr] = start[nc + 1]; ++nr;
       }
@@ -55,10 +56,13 @@ void sweep_cells(const NeighbourGrid& grid, const std::vector<Vec>& pos, bool pa
 
 void NeighbourList::build(const std::vector<Vec>& pos, bool parallel) {
   const std::size_t n = pos.size();
-  grid_.build(pos);
-  // Two sweeps, count then fill: each list lands at the same place whatever the threads.
+  const auto& order = grid_.build(pos);
+  for (std::size_t k = 0; k < n; ++k)
+    if (order[k] != k) throw std::logic_error("NeighbourList::build: the positions are not sorted by cell (sort_order)");
+  // Half list: j > i only. Two sweeps, count then fill: each list lands at the same place
+  // whatever the threads.
   offset_.assign(n + 1, 0);
-  sweep_cells(grid_, pos, parallel, [&](std::uint32_t i, std::uint32_t) { ++offset_[i + 1]; });
+  sweep_cells(grid_, pos, parallel, [&](std::uint32_t i, std::uint32_t j) { offset_[i + 1] += j > i; });
   longest_ = 0;
   for (std::size_t i = 0; i < n; ++i) {
     longest_ = std::max(longest_, offset_[i + 1]);
@@ -66,7 +70,13 @@ void NeighbourList::build(const std::vector<Vec>& pos, bool parallel) {
   }
   index_.resize(offset_[n]);
   std::vector<std::uint32_t> fill(offset_.begin(), offset_.end() - 1);
-  sweep_cells(grid_, pos, parallel, [&](std::uint32_t i, std::uint32_t j) { index_[fill[i]++] = j; });
+  sweep_cells(grid_, pos, parallel, [&](std::uint32_t i, std::uint32_t j) {
+    if (j > i) index_[fill[i]++] = j;
+  });
+  // Stripes as particle ranges (the particles are in cell order).
+  const int ns = grid_.stripes(), per = grid_.cells_per_stripe();
+  stripe_start_.resize(ns + 1);
+  for (int s = 0; s <= ns; ++s) stripe_start_[s] = grid_.cell_start()[static_cast<std::size_t>(s) * per];
   built_at_ = pos;
 }
 

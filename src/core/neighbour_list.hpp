@@ -1,5 +1,5 @@
-// Verlet neighbour list: for each particle, the particles within support + skin of it, found
-// through the cell grid. The pair loop filters the list by the support at every evaluation, so
+// Verlet neighbour list, halved: for each particle i, the particles j > i within support + skin
+// of it, found through the cell grid (each unordered pair once). The pair loop filters the list by the support at every evaluation, so
 // the list stays exact while no particle has moved more than skin/2 since it was built: a
 // rebuild (and the cell sort that goes with it) is needed every few steps instead of at every
 // evaluation, and each evaluation tests about a third of the candidates of a 3x3 cell stencil.
@@ -20,7 +20,7 @@ class NeighbourList {
 
   // The permutation that sorts pos by cell (new i <- old perm[i]); apply it, then build().
   const std::vector<std::uint32_t>& sort_order(const std::vector<Vec>& pos) { return grid_.build(pos); }
-  // Lists for these positions (in the order of pos, which should be sorted by cell).
+  // Lists for these positions, which must be sorted by cell (sort_order applied).
   void build(const std::vector<Vec>& pos, bool parallel);
   // True while the list is exact for pos: same particles, each within skin/2 of its position
   // at the build (two particles then approach each other by at most the skin).
@@ -29,10 +29,14 @@ class NeighbourList {
   std::size_t size() const { return built_at_.size(); }
   double support() const { return support_; }
   double skin() const { return skin_; }
-  // Particle i's list is indices()[offsets()[i] .. offsets()[i+1]), in cell order.
+  // Particle i's list is indices()[offsets()[i] .. offsets()[i+1]): j > i, in cell order.
   const std::vector<std::uint32_t>& offsets() const { return offset_; }
   const std::vector<std::uint32_t>& indices() const { return index_; }
   std::uint32_t longest() const { return longest_; }
+  // Stripe s (a column of cells, a row with periodic x) holds the particles
+  // [stripe_starts()[s], stripe_starts()[s+1]); a list entry j of a particle of stripe s lies in
+  // stripe s or s + 1.
+  const std::vector<std::uint32_t>& stripe_starts() const { return stripe_start_; }
   Vec separation(const Vec& xi, const Vec& xj) const { return grid_.separation(xi, xj); }
   void wrap(Vec& x) const { grid_.wrap(x); }
   const Box& domain() const { return grid_.domain(); }
@@ -42,6 +46,7 @@ class NeighbourList {
   double support_ = 0, skin_ = 0;
   std::vector<std::uint32_t> offset_{0}, index_;
   std::uint32_t longest_ = 0;
+  std::vector<std::uint32_t> stripe_start_{0, 0};
   std::vector<Vec> built_at_;
 };
 

@@ -1,9 +1,15 @@
 // The one neighbour-loop primitive (STYLE.md §3). Every interaction is a functor with
-//   Acc begin(i); void pair(i, const Neighbour& nb, Acc&); void end(i, Acc&)
-// called for each ordered pair (i, nb.j), j != i, |r_ij| < support, for every i with ia.wants(i);
-// the pairs come from a NeighbourList that is valid for the positions.
-// Each i owns its accumulator, so the threading strategy is only a policy of this loop: the
-// physics never changes with it.
+//   bool wants(i); Acc begin(i); void end(i, Acc&) and either
+//   void pair(i, const Neighbour& nb, Acc& acc_i)   one-sided: called for each ordered pair (i, nb.j)
+//                                                   with ia.wants(i), j != i, |r_ij| < support; or
+//   void pair_both(i, const Neighbour& nb, Acc& acc_i, Acc& acc_j)
+//                                                   symmetric: called once for each unordered pair
+//                                                   (i, nb.j) within the support (either wanted);
+//                                                   it updates the accumulators of the sides it wants.
+// The pairs come from a NeighbourList that is valid for the positions. The loop visits each pair
+// once (the list is halved) and keeps every particle's accumulator in an array; stripes of cells
+// of one colour run in parallel (a pair reaches at most the next stripe, so no two threads write
+// to one particle), so the order of every sum, and the results, do not depend on the threads.
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -32,18 +38,40 @@ struct NoKernel {
   double grad_factor(double) const { return 0.0; }
 };
 
+namespace detail {
+template <class Policy, class F>
+void parallel_for(Policy, std::uint32_t n, F&& f) {
+  if constexpr (std::is_same_v<Policy, OpenMPPolicy>) {
+#pragma omp parallel for schedule(static)
+    for (std::uint32_t i = 0; i < n; ++i) f(i);
+  } else {
+    for (std::uint32_t i = 0; i < n; ++i) f(i);
+  }
+}
+
+template <class I, class Acc>
+concept Symmetric = requires(const I& ia, Acc& a, const Neighbour& nb) { ia.pair_both(0u, nb, a, a); };
+}  // namespace detail
+
 template <class Policy, class Kernel, class Interaction>
-void for_each_pair(Policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
+void for_each_pair(Policy policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
                    const Interaction& ia) {
   if (list.size() != pos.size()) throw std::logic_error("for_each_pair: the neighbour list is stale");
+  using Acc = decltype(ia.begin(0));
+  // One accumulator array per interaction type, kept between calls (no allocation in the step);
+  // so the loop must not run two passes of the same type at once.
+  static std::vector<Acc> acc;
+  const auto n = static_cast<std::uint32_t>(pos.size());
+  if (acc.size() < n) acc.resize(n);
+  detail::parallel_for(policy, n, [&](std::uint32_t i) { if (ia.wants(i)) acc[i] = ia.begin(i); });
+
   const double support2 = list.support() * list.support();
   const std::uint32_t* off = list.offsets().data();
   const std::uint32_t* idx = list.indices().data();
   const std::size_t longest = list.longest();
-
   // Three sweeps per i: the list entries are tested against the support without a branch
   // (about a third fall outside it) and only the index of an accepted one is kept; then r_ij,
-  // r, F and W of the accepted ones are computed, once for the interaction's terms; then the
+  // r, F and W of the accepted ones are computed, once for both sides' terms; then the
   // interaction runs on them, in the list's order (docs/PERFORMANCE.md).
   auto do_particle = [&](std::uint32_t i) {
     thread_local std::vector<Neighbour> nb;
@@ -57,31 +85,45 @@ void for_each_pair(Policy, const NeighbourList& list, const std::vector<Vec>& po
       cand[k] = j;
       k += static_cast<std::size_t>(r2 < support2);
     }
-    Neighbour* n = nb.data();
+    Neighbour* nbs = nb.data();
     for (std::size_t q = 0; q < k; ++q) {
       const std::uint32_t j = cand[q];
-      n[q].j = j;
-      n[q].rij = list.separation(xi, pos[j]);
-      n[q].r2 = norm2(n[q].rij);
-      const double r = std::sqrt(n[q].r2);
-      n[q].r = r;
-      n[q].F = kernel.grad_factor(r);
-      n[q].W = kernel.W(r);
+      nbs[q].j = j;
+      nbs[q].rij = list.separation(xi, pos[j]);
+      nbs[q].r2 = norm2(nbs[q].rij);
+      const double r = std::sqrt(nbs[q].r2);
+      nbs[q].r = r;
+      nbs[q].F = kernel.grad_factor(r);
+      nbs[q].W = kernel.W(r);
     }
-    auto acc = ia.begin(i);
-    for (std::size_t q = 0; q < k; ++q) ia.pair(i, n[q], acc);
-    ia.end(i, acc);
+    // i's accumulator in a local (j > i: no aliasing), so that it can stay in registers
+    Acc ai = acc[i];
+    if constexpr (detail::Symmetric<Interaction, Acc>) {
+      for (std::size_t q = 0; q < k; ++q) ia.pair_both(i, nbs[q], ai, acc[nbs[q].j]);
+    } else {
+      const bool wi = ia.wants(i);
+      for (std::size_t q = 0; q < k; ++q) {
+        const Neighbour& f = nbs[q];
+        if (wi) ia.pair(i, f, ai);
+        if (ia.wants(f.j)) ia.pair(f.j, Neighbour{i, f.rij * -1.0, f.r2, f.r, f.F, f.W}, acc[f.j]);
+      }
+    }
+    acc[i] = ai;
   };
-
-  const auto count = static_cast<std::uint32_t>(pos.size());
-  if constexpr (std::is_same_v<Policy, OpenMPPolicy>) {
-#pragma omp parallel for schedule(dynamic, 64)
-    for (std::uint32_t i = 0; i < count; ++i)
-      if (ia.wants(i)) do_particle(i);
-  } else {
-    for (std::uint32_t i = 0; i < count; ++i)
-      if (ia.wants(i)) do_particle(i);
+  // Even stripes, then odd ones: a stripe's pairs write to it and to the next stripe only.
+  const auto& stripe = list.stripe_starts();
+  const int ns = static_cast<int>(stripe.size()) - 1;
+  for (int colour = 0; colour < 2; ++colour) {
+    if constexpr (std::is_same_v<Policy, OpenMPPolicy>) {
+#pragma omp parallel for schedule(dynamic, 1)
+      for (int s = colour; s < ns; s += 2)
+        for (std::uint32_t i = stripe[s]; i < stripe[s + 1]; ++i) do_particle(i);
+    } else {
+      for (int s = colour; s < ns; s += 2)
+        for (std::uint32_t i = stripe[s]; i < stripe[s + 1]; ++i) do_particle(i);
+    }
   }
+  detail::parallel_for(policy, n, [&](std::uint32_t i) { if (ia.wants(i)) ia.end(i, acc[i]); });
 }
 
 template <class Policy, class Interaction>
@@ -93,20 +135,29 @@ void for_each_pair(Policy policy, const NeighbourList& list, const std::vector<V
 template <class Kernel, class Interaction>
 void for_each_pair_brute_force(const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
                                const Interaction& ia) {
+  using Acc = decltype(ia.begin(0));
   const double support2 = list.support() * list.support();
-  for (std::uint32_t i = 0; i < pos.size(); ++i) {
-    if (!ia.wants(i)) continue;
-    auto acc = ia.begin(i);
-    for (std::uint32_t j = 0; j < pos.size(); ++j) {
+  const auto n = static_cast<std::uint32_t>(pos.size());
+  std::vector<Acc> acc(n);
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (ia.wants(i)) acc[i] = ia.begin(i);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t j = 0; j < n; ++j) {
       if (j == i) continue;
       const Vec rij = list.separation(pos[i], pos[j]);
       const double r2 = norm2(rij);
       if (!(r2 < support2)) continue;
       const double r = std::sqrt(r2);
-      ia.pair(i, Neighbour{j, rij, r2, r, kernel.grad_factor(r), kernel.W(r)}, acc);
+      const Neighbour nb{j, rij, r2, r, kernel.grad_factor(r), kernel.W(r)};
+      if constexpr (detail::Symmetric<Interaction, Acc>) {
+        if (j > i) ia.pair_both(i, nb, acc[i], acc[j]);
+      } else if (ia.wants(i)) {
+        ia.pair(i, nb, acc[i]);
+      }
     }
-    ia.end(i, acc);
   }
+  for (std::uint32_t i = 0; i < n; ++i)
+    if (ia.wants(i)) ia.end(i, acc[i]);
 }
 
 template <class Interaction>

@@ -30,28 +30,52 @@ struct GradientPass {
   struct Acc { Tensor2 G, M; double wsum = 0, wsed = 0; std::uint32_t count = 0; };
   bool wants(std::size_t i) const { return p.kind[i] == Kind::Fluid; }
   Acc begin(std::size_t) const { return {}; }
-  [[gnu::always_inline]] void pair(std::size_t i, const Neighbour& nb, Acc& a) const {
+  // Each pair once (core/pair_loop.hpp): between fluid particles both sides' sums from the
+  // pair's shared terms; with a boundary particle the one-sided term for the fluid side.
+  [[gnu::always_inline]] void pair_both(std::size_t i, const Neighbour& nb, Acc& ai, Acc& aj) const {
     const std::size_t j = nb.j;
+    const bool fi = p.kind[i] == Kind::Fluid, fj = p.kind[j] == Kind::Fluid;
+    if (!(fi && fj)) {
+      if (fi) wall_pair(i, nb, ai);
+      if (fj) wall_pair(j, Neighbour{static_cast<std::uint32_t>(i), nb.rij * -1.0, nb.r2, nb.r, nb.F, nb.W}, aj);
+      return;
+    }
+    ++ai.count; ++aj.count;
     const Vec& rij = nb.rij;
+    const double F = nb.F;
+    // MODEL.md §5: G_i = sum V_j (u_j - u_i) (x) grad_i W; for j the same u_j - u_i and r_ij
+    // (both signs flip), with V_i.
+    const double Vi = p.mass[i] / p.rho[i], Vj = p.mass[j] / p.rho[j];
+    const Vec du = p.vel[j] - p.vel[i];
+    const Tensor2 g{du[0] * rij[0] * F, du[0] * rij[1] * F, du[1] * rij[0] * F, du[1] * rij[1] * F};
+    add(ai.G, g, Vj); add(aj.G, g, Vi);
+    if (correct) {
+      const Tensor2 m{-rij[0] * rij[0] * F, -rij[0] * rij[1] * F, -rij[1] * rij[0] * F, -rij[1] * rij[1] * F};
+      add(ai.M, m, Vj); add(aj.M, m, Vi);
+    }
+    const double W = nb.W;  // the concentration C counts fluid neighbours only
+    ai.wsum += W; aj.wsum += W;
+    if (phases[p.phase[j]].sediment) ai.wsed += W;
+    if (phases[p.phase[i]].sediment) aj.wsed += W;
+  }
+  static void add(Tensor2& t, const Tensor2& d, double s) { t.xx += d.xx * s; t.xz += d.xz * s; t.zx += d.zx * s; t.zz += d.zz * s; }
+  // Fluid i, boundary j: counted; with boundary.wall_shear, no-slip walls shear the fluid: they
+  // enter with Morris's extrapolated velocity (and the volume of the viscous sum). Off by
+  // default, as in SPHysics.
+  void wall_pair(std::size_t i, const Neighbour& nb, Acc& a) const {
+    const std::size_t j = nb.j;
     ++a.count;
-    const bool fj = p.kind[j] == Kind::Fluid;
-    // With boundary.wall_shear, no-slip walls shear the fluid: they enter with Morris's
-    // extrapolated velocity (and the volume of the viscous sum). Off by default, as in SPHysics.
-    if (!fj && !(p.no_slip[j] && wall_shear)) return;
+    if (!(p.no_slip[j] && wall_shear)) return;
+    const Vec& rij = nb.rij;
     const double F = nb.F;
     const double V = p.mass[j] / p.rho[j];
-    const Vec uj = fj ? p.vel[j] : no_slip_velocity(p, i, j, rij, dx);
-    const Vec du = uj - p.vel[i];  // MODEL.md §5: sum V_j (u_j - u_i) d_b W
+    const Vec du = no_slip_velocity(p, i, j, rij, dx) - p.vel[i];
     a.G.xx += V * du[0] * rij[0] * F; a.G.xz += V * du[0] * rij[1] * F;
     a.G.zx += V * du[1] * rij[0] * F; a.G.zz += V * du[1] * rij[1] * F;
     if (correct) {
       a.M.xx -= V * rij[0] * rij[0] * F; a.M.xz -= V * rij[0] * rij[1] * F;
       a.M.zx -= V * rij[1] * rij[0] * F; a.M.zz -= V * rij[1] * rij[1] * F;
     }
-    if (!fj) return;  // the concentration C counts fluid neighbours only
-    const double W = nb.W;
-    a.wsum += W;
-    if (phases[p.phase[j]].sediment) a.wsed += W;
   }
   void end(std::size_t i, Acc& a) const {
     if (neighbours) neighbours[i] = a.count;
@@ -153,7 +177,91 @@ struct ForcePass {
                                                      : pair::continuity_classic(p.mass[j], ur, F);
   }
 
-  [[gnu::always_inline]] void pair(std::size_t i, const Neighbour& nb, Acc& a) const {
+  // Each pair once (core/pair_loop.hpp): between fluid particles both sides' terms from the
+  // pair's shared factors (each term is m_j X_ij for i and m_i X_ji for j); with a boundary
+  // particle the one-sided terms of the sides that take part.
+  [[gnu::always_inline]] void pair_both(std::size_t i, const Neighbour& nb, Acc& ai, Acc& aj) const {
+    const std::size_t j = nb.j;
+    if (p.kind[i] == Kind::Fluid && p.kind[j] == Kind::Fluid) return fluid_pair(i, nb, ai, aj);
+    if (wants(i)) one_sided(i, nb, ai);
+    if (wants(j)) one_sided(j, Neighbour{static_cast<std::uint32_t>(i), nb.rij * -1.0, nb.r2, nb.r, nb.F, nb.W}, aj);
+  }
+
+  [[gnu::always_inline]] void fluid_pair(std::size_t i, const Neighbour& nb, Acc& ai, Acc& aj) const {
+    const std::size_t j = nb.j;
+    const Vec& rij = nb.rij;
+    const double r2 = nb.r2, F = nb.F;
+    ++ai.pairs; ++aj.pairs;
+    const double mi = p.mass[i], mj = p.mass[j];
+    const double inv_r2e = 1.0 / (r2 + eta2);
+    const Vec uij = p.vel[i] - p.vel[j];
+    const double ur = dot(uij, rij);  // = u_ji . r_ji
+    const double sig = std::fabs(ur) * inv_r2e;
+    ai.sigma = std::max(ai.sigma, sig); aj.sigma = std::max(aj.sigma, sig);
+    const PhaseData& pi = phases[p.phase[i]];
+    const PhaseData& pj = phases[p.phase[j]];
+    const double rhoi = p.rho[i], rhoj = p.rho[j];
+    const double inv_rho_ij = in.inv_rho[i] * in.inv_rho[j];
+    const bool interface = p.phase[i] != p.phase[j];
+    // pressure (P-10) with the interface term (P-11) between different phases: the factor of
+    // r_ij per unit neighbour mass, the same for both sides
+    const double R = interface ? pair::interface_term(cfg.interface_k, pi.rho0, pj.rho0, out.press[i], out.press[j], inv_rho_ij) : 0.0;
+    double fr = cfg.pressure_gradient == PressureForm::Grenier
+                    ? pair::pressure_factor_grenier(1.0, out.press[i], out.press[j], inv_rho_ij, R, F)
+                    : pair::pressure_factor(1.0, in.p_rho2[i], in.p_rho2[j], R, F);
+    // pair viscosity (MODEL.md §6); with the implicit update the laminar term is left to
+    // Simulation::implicit_viscosity and sets no time-step bound
+    const double nu_ij = pair_viscosity(phases, out, i, j);
+    if (!implicit_viscosity) {
+      const double lam = pair::laminar_factor(1.0, nu_ij, rhoi, rhoj, r2, F, inv_r2e);
+      ai.a += uij * (mj * lam);
+      aj.a -= uij * (mi * lam);  // u_ji = -u_ij
+    } else {
+      store_viscous(i, j, r2, F, inv_r2e, 1.0, ai);
+      store_viscous(j, i, r2, F, inv_r2e, 1.0, aj);
+    }
+    ai.nu = std::max(ai.nu, nu_ij); aj.nu = std::max(aj.nu, nu_ij);
+    if (cfg.artificial_alpha > 0) {
+      const double cij = 0.5 * (in.sound[i] + in.sound[j]);
+      fr += pair::artificial_factor(1.0, cfg.artificial_alpha, h, cij, 0.5 * (rhoi + rhoj), ur, F, inv_r2e);
+    }
+    Vec f = rij * fr;
+    if (cfg.sps && !pi.sediment && !pj.sediment) {  // SPS stress (P-8)
+      const SymTensor& ti = out.sps[i];
+      const SymTensor& tj = out.sps[j];
+      const double ri = in.inv_rho[i], rj = in.inv_rho[j];
+      const SymTensor t{ti.xx * ri + tj.xx * rj, ti.xz * ri + tj.xz * rj, ti.zz * ri + tj.zz * rj};
+      f += t.dot(rij) * F;
+    }
+    ai.a += f * mj;
+    aj.a -= f * mi;  // r_ji = -r_ij
+    if (cfg.continuity == ContinuityForm::Grenier) {
+      ai.drho += pair::continuity_grenier(rhoi, mj, in.inv_rho[j], ur, F);
+      aj.drho += pair::continuity_grenier(rhoj, mi, in.inv_rho[i], ur, F);
+    } else {
+      ai.drho += pair::continuity_classic(mj, ur, F);
+      aj.drho += pair::continuity_classic(mi, ur, F);
+    }
+    if (cfg.diffusion != DensityDiffusion::None && !interface) {
+      double dij = rhoi - rhoj, dji = rhoj - rhoi;
+      if (cfg.diffusion == DensityDiffusion::Fourtakas) {  // not odd in r_ij: both sides
+        const TaitEOS& e = eos[p.phase[i]];
+        const double gr = e.rho0 * dot(cfg.gravity, rij);
+        dij -= e.density_change(gr);
+        dji -= e.density_change(-gr);
+      }
+      ai.drho += pair::density_diffusion(delta_h_c0, mj * in.inv_rho[j], dij, r2, F, inv_r2e);
+      aj.drho += pair::density_diffusion(delta_h_c0, mi * in.inv_rho[i], dji, r2, F, inv_r2e);
+    }
+    if (cfg.xsph > 0) {
+      const Vec x = uij * (2.0 / (rhoi + rhoj) * nb.W);
+      ai.xsph -= x * mj;  // (u_j - u_i) m_j 2 W/(rho_i + rho_j)
+      aj.xsph += x * mi;
+    }
+  }
+
+  // Fluid i with a boundary particle j, or a dynamic boundary particle i (continuity only).
+  void one_sided(std::size_t i, const Neighbour& nb, Acc& a) const {
     const std::size_t j = nb.j;
     const Vec& rij = nb.rij;
     const double r2 = nb.r2, F = nb.F;
@@ -167,47 +275,6 @@ struct ForcePass {
     const Vec uij = p.vel[i] - p.vel[j];
     const double ur = dot(uij, rij);
     a.sigma = std::max(a.sigma, std::fabs(ur) * inv_r2e);
-    const PhaseData& pi = phases[p.phase[i]];
-    if (fj) {
-      const PhaseData& pj = phases[p.phase[j]];
-      const double rhoi = p.rho[i], rhoj = p.rho[j];
-      const double inv_rho_ij = in.inv_rho[i] * in.inv_rho[j];
-      const bool interface = p.phase[i] != p.phase[j];
-      // pressure (P-10) with the interface term (P-11) between different phases
-      const double R = interface ? pair::interface_term(cfg.interface_k, pi.rho0, pj.rho0, out.press[i], out.press[j], inv_rho_ij) : 0.0;
-      double fr = cfg.pressure_gradient == PressureForm::Grenier
-                      ? pair::pressure_factor_grenier(p.mass[j], out.press[i], out.press[j], inv_rho_ij, R, F)
-                      : pair::pressure_factor(p.mass[j], in.p_rho2[i], in.p_rho2[j], R, F);
-      // pair viscosity (MODEL.md §6); with the implicit update the laminar term is left to
-      // Simulation::implicit_viscosity and sets no time-step bound
-      const double nu_ij = pair_viscosity(phases, out, i, j);
-      if (!implicit_viscosity) a.a += uij * pair::laminar_factor(p.mass[j], nu_ij, rhoi, rhoj, r2, F, inv_r2e);
-      else store_viscous(i, j, r2, F, inv_r2e, 1.0, a);
-      a.nu = std::max(a.nu, nu_ij);
-      if (cfg.artificial_alpha > 0) {
-        const double cij = 0.5 * (in.sound[i] + in.sound[j]);
-        fr += pair::artificial_factor(p.mass[j], cfg.artificial_alpha, h, cij, 0.5 * (rhoi + rhoj), ur, F, inv_r2e);
-      }
-      a.a += rij * fr;
-      if (cfg.sps && !pi.sediment && !pj.sediment) {  // SPS stress (P-8)
-        const SymTensor& ti = out.sps[i];
-        const SymTensor& tj = out.sps[j];
-        const double ri = in.inv_rho[i], rj = in.inv_rho[j];
-        const SymTensor t{ti.xx * ri + tj.xx * rj, ti.xz * ri + tj.xz * rj, ti.zz * ri + tj.zz * rj};
-        a.a += t.dot(rij) * (p.mass[j] * F);
-      }
-      a.drho += continuity(i, j, ur, F);
-      if (cfg.diffusion != DensityDiffusion::None && !interface) {
-        double drho = rhoi - rhoj;
-        if (cfg.diffusion == DensityDiffusion::Fourtakas) {
-          const TaitEOS& e = eos[p.phase[i]];
-          drho -= e.density_change(e.rho0 * dot(cfg.gravity, rij));
-        }
-        a.drho += pair::density_diffusion(delta_h_c0, p.mass[j] * in.inv_rho[j], drho, r2, F, inv_r2e);
-      }
-      if (cfg.xsph > 0) a.xsph += (p.vel[j] - p.vel[i]) * (p.mass[j] * 2.0 / (rhoi + rhoj) * nb.W);
-      return;
-    }
     // fluid i, boundary j
     const double nu_i = out.eta[i] * in.inv_rho[i];
     Vec uj = p.vel[j];

@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <numbers>
+#include <omp.h>
+
 #include <random>
 #include <set>
 
+#include "core/kernel.hpp"
 #include "core/pair_loop.hpp"
 
 using namespace sedsph;
@@ -30,6 +33,15 @@ std::vector<Vec> random_set(unsigned seed) {
 
 const Box kBox{Vec{{0.0, 0.0}}, Vec{{1.0, 0.5}}};
 
+// The list is built on positions sorted by cell, as the solver keeps them.
+void sort_and_build(NeighbourList& list, std::vector<Vec>& pos, bool parallel) {
+  const auto order = list.sort_order(pos);
+  std::vector<Vec> sorted(pos.size());
+  for (std::size_t i = 0; i < pos.size(); ++i) sorted[i] = pos[order[i]];
+  pos.swap(sorted);
+  list.build(pos, parallel);
+}
+
 // The list's pairs against the brute force's for the same positions.
 void expect_brute_force_pairs(const NeighbourList& list, const std::vector<Vec>& pos, bool periodic) {
   std::vector<std::set<std::uint32_t>> fast(pos.size()), brute(pos.size());
@@ -52,7 +64,7 @@ void expect_brute_force_pairs(const NeighbourList& list, const std::vector<Vec>&
 void compare(bool periodic) {
   auto pos = random_set(42);
   NeighbourList list(kBox, 0.05, 0.005, periodic);
-  list.build(pos, true);
+  sort_and_build(list, pos, true);
   EXPECT_TRUE(list.valid(pos));
   expect_brute_force_pairs(list, pos, periodic);
 }
@@ -63,7 +75,7 @@ void moved(bool periodic) {
   auto pos = random_set(3);
   const double skin = 0.01;
   NeighbourList list(kBox, 0.05, skin, periodic);
-  list.build(pos, false);
+  sort_and_build(list, pos, false);
   std::vector<std::set<std::uint32_t>> before(pos.size()), after(pos.size());
   for_each_pair_brute_force(list, pos, Collect{before});
   std::mt19937 rng(11);
@@ -82,7 +94,61 @@ void moved(bool periodic) {
   pos.pop_back();  // another set of particles: not valid either
   EXPECT_FALSE(list.valid(pos));
 }
+// A symmetric interaction (each pair once, both sides written): per particle the kernel sum
+// and the kernel-gradient sum, sum_j F r_ij (antisymmetric: -F r_ij for j).
+struct KernelSums {
+  std::vector<double>& w;
+  std::vector<Vec>& g;
+  struct Acc { double w = 0; Vec g; };
+  bool wants(std::size_t) const { return true; }
+  Acc begin(std::size_t) const { return {}; }
+  void pair_both(std::size_t, const Neighbour& nb, Acc& ai, Acc& aj) const {
+    ai.w += nb.W; aj.w += nb.W;
+    ai.g += nb.rij * nb.F; aj.g -= nb.rij * nb.F;
+  }
+  void end(std::size_t i, Acc& a) const { w[i] = a.w; g[i] = a.g; }
+};
+
+struct Sums { std::vector<double> w; std::vector<Vec> g; };
+Sums kernel_sums(const NeighbourList& list, const std::vector<Vec>& pos, bool brute) {
+  Sums s{std::vector<double>(pos.size()), std::vector<Vec>(pos.size())};
+  const CubicSplineKernel kernel(0.025);  // support 0.05
+  if (brute) for_each_pair_brute_force(list, pos, kernel, KernelSums{s.w, s.g});
+  else for_each_pair(OpenMPPolicy{}, list, pos, kernel, KernelSums{s.w, s.g});
+  return s;
+}
 }  // namespace
+
+// The symmetric path (pair_both) against the brute force, and the same bits on 1 and 2 threads:
+// the colouring fixes the order of every sum.
+TEST(NeighbourList, SymmetricInteractionEqualsBruteForceAndIgnoresThreads) {
+  for (bool periodic : {false, true}) {
+    auto pos = random_set(5);
+    NeighbourList list(kBox, 0.05, 0.005, periodic);
+    sort_and_build(list, pos, true);
+    const Sums brute = kernel_sums(list, pos, true);
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    const Sums one = kernel_sums(list, pos, false);
+    omp_set_num_threads(2);
+    const Sums two = kernel_sums(list, pos, false);
+    omp_set_num_threads(threads);
+    double wmax = 0, gmax = 0;
+    for (std::size_t i = 0; i < pos.size(); ++i) {
+      wmax = std::max(wmax, brute.w[i]);
+      gmax = std::max(gmax, norm(brute.g[i]));
+    }
+    for (std::size_t i = 0; i < pos.size(); ++i) {  // round-off of sums in another order
+      EXPECT_NEAR(one.w[i], brute.w[i], 1e-12 * wmax) << "particle " << i;
+      EXPECT_NEAR(one.g[i][0], brute.g[i][0], 1e-12 * gmax) << "particle " << i;
+      EXPECT_NEAR(one.g[i][1], brute.g[i][1], 1e-12 * gmax) << "particle " << i;
+      EXPECT_EQ(one.w[i], two.w[i]);
+      EXPECT_EQ(one.g[i][0], two.g[i][0]);
+      EXPECT_EQ(one.g[i][1], two.g[i][1]);
+    }
+    EXPECT_GT(wmax, 100.0);  // not vacuous: the sums have many terms of size ~ 1/h^2
+  }
+}
 
 TEST(NeighbourList, EqualsBruteForceOnRandomSet) { compare(false); }
 TEST(NeighbourList, EqualsBruteForceOnPeriodicSet) { compare(true); }
