@@ -54,15 +54,17 @@ void sweep_cells(const NeighbourGrid& grid, const std::vector<Vec>& pos, bool pa
 }
 }  // namespace
 
-void NeighbourList::build(const std::vector<Vec>& pos, bool parallel) {
+void NeighbourList::build(const std::vector<Vec>& pos, bool parallel, const std::vector<std::uint8_t>* passive) {
   const std::size_t n = pos.size();
   const auto& order = grid_.build(pos);
   for (std::size_t k = 0; k < n; ++k)
     if (order[k] != k) throw std::logic_error("NeighbourList::build: the positions are not sorted by cell (sort_order)");
+  if (passive && passive->size() != n) throw std::logic_error("NeighbourList::build: passive flags of another size");
+  auto keep = [&](std::uint32_t i, std::uint32_t j) { return j > i && !(passive && (*passive)[i] && (*passive)[j]); };
   // Half list: j > i only. Two sweeps, count then fill: each list lands at the same place
   // whatever the threads.
   offset_.assign(n + 1, 0);
-  sweep_cells(grid_, pos, parallel, [&](std::uint32_t i, std::uint32_t j) { offset_[i + 1] += j > i; });
+  sweep_cells(grid_, pos, parallel, [&](std::uint32_t i, std::uint32_t j) { offset_[i + 1] += keep(i, j); });
   longest_ = 0;
   for (std::size_t i = 0; i < n; ++i) {
     longest_ = std::max(longest_, offset_[i + 1]);
@@ -71,7 +73,7 @@ void NeighbourList::build(const std::vector<Vec>& pos, bool parallel) {
   index_.resize(offset_[n]);
   std::vector<std::uint32_t> fill(offset_.begin(), offset_.end() - 1);
   sweep_cells(grid_, pos, parallel, [&](std::uint32_t i, std::uint32_t j) {
-    if (j > i) index_[fill[i]++] = j;
+    if (keep(i, j)) index_[fill[i]++] = j;
   });
   // Stripes as particle ranges (the particles are in cell order).
   const int ns = grid_.stripes(), per = grid_.cells_per_stripe();

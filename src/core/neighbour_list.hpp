@@ -20,8 +20,9 @@ class NeighbourList {
 
   // The permutation that sorts pos by cell (new i <- old perm[i]); apply it, then build().
   const std::vector<std::uint32_t>& sort_order(const std::vector<Vec>& pos) { return grid_.build(pos); }
-  // Lists for these positions, which must be sorted by cell (sort_order applied).
-  void build(const std::vector<Vec>& pos, bool parallel);
+  // Lists for these positions, which must be sorted by cell (sort_order applied). Pairs of two
+  // passive particles (walls: no pass needs a wall-wall pair) are left out.
+  void build(const std::vector<Vec>& pos, bool parallel, const std::vector<std::uint8_t>* passive = nullptr);
   // True while the list is exact for pos: same particles, each within skin/2 of its position
   // at the build (two particles then approach each other by at most the skin).
   bool valid(const std::vector<Vec>& pos) const;

@@ -39,22 +39,12 @@ struct NoKernel {
 };
 
 namespace detail {
-template <class Policy, class F>
-void parallel_for(Policy, std::uint32_t n, F&& f) {
-  if constexpr (std::is_same_v<Policy, OpenMPPolicy>) {
-#pragma omp parallel for schedule(static)
-    for (std::uint32_t i = 0; i < n; ++i) f(i);
-  } else {
-    for (std::uint32_t i = 0; i < n; ++i) f(i);
-  }
-}
-
 template <class I, class Acc>
 concept Symmetric = requires(const I& ia, Acc& a, const Neighbour& nb) { ia.pair_both(0u, nb, a, a); };
 }  // namespace detail
 
 template <class Policy, class Kernel, class Interaction>
-void for_each_pair(Policy policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
+void for_each_pair(Policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
                    const Interaction& ia) {
   if (list.size() != pos.size()) throw std::logic_error("for_each_pair: the neighbour list is stale");
   using Acc = decltype(ia.begin(0));
@@ -63,8 +53,6 @@ void for_each_pair(Policy policy, const NeighbourList& list, const std::vector<V
   static std::vector<Acc> acc;
   const auto n = static_cast<std::uint32_t>(pos.size());
   if (acc.size() < n) acc.resize(n);
-  detail::parallel_for(policy, n, [&](std::uint32_t i) { if (ia.wants(i)) acc[i] = ia.begin(i); });
-
   const double support2 = list.support() * list.support();
   const std::uint32_t* off = list.offsets().data();
   const std::uint32_t* idx = list.indices().data();
@@ -110,20 +98,36 @@ void for_each_pair(Policy policy, const NeighbourList& list, const std::vector<V
     }
     acc[i] = ai;
   };
-  // Even stripes, then odd ones: a stripe's pairs write to it and to the next stripe only.
+  // Begin, even stripes, odd stripes, end: a stripe's pairs write to it and to the next stripe
+  // only. One parallel region for the four loops (its barriers cost less than four forks; the
+  // small granular cases run a pass in a few hundred microseconds).
   const auto& stripe = list.stripe_starts();
   const int ns = static_cast<int>(stripe.size()) - 1;
-  for (int colour = 0; colour < 2; ++colour) {
-    if constexpr (std::is_same_v<Policy, OpenMPPolicy>) {
-#pragma omp parallel for schedule(dynamic, 1)
-      for (int s = colour; s < ns; s += 2)
-        for (std::uint32_t i = stripe[s]; i < stripe[s + 1]; ++i) do_particle(i);
-    } else {
-      for (int s = colour; s < ns; s += 2)
-        for (std::uint32_t i = stripe[s]; i < stripe[s + 1]; ++i) do_particle(i);
+  auto sweep_colour = [&](int s) {
+    for (std::uint32_t i = stripe[s]; i < stripe[s + 1]; ++i) do_particle(i);
+  };
+  if constexpr (std::is_same_v<Policy, OpenMPPolicy>) {
+#pragma omp parallel
+    {
+#pragma omp for schedule(static)
+      for (std::uint32_t i = 0; i < n; ++i)
+        if (ia.wants(i)) acc[i] = ia.begin(i);
+#pragma omp for schedule(dynamic, 1)
+      for (int s = 0; s < ns; s += 2) sweep_colour(s);
+#pragma omp for schedule(dynamic, 1)
+      for (int s = 1; s < ns; s += 2) sweep_colour(s);
+#pragma omp for schedule(static)
+      for (std::uint32_t i = 0; i < n; ++i)
+        if (ia.wants(i)) ia.end(i, acc[i]);
     }
+  } else {
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (ia.wants(i)) acc[i] = ia.begin(i);
+    for (int s = 0; s < ns; s += 2) sweep_colour(s);
+    for (int s = 1; s < ns; s += 2) sweep_colour(s);
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (ia.wants(i)) ia.end(i, acc[i]);
   }
-  detail::parallel_for(policy, n, [&](std::uint32_t i) { if (ia.wants(i)) ia.end(i, acc[i]); });
 }
 
 template <class Policy, class Interaction>

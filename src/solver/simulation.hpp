@@ -133,6 +133,7 @@ class Simulation {
   Particles p_;
   NeighbourList neighbours_;
   bool neighbours_stale_ = true;  // particles removed since the last build
+  std::vector<std::uint8_t> wall_flag_;  // boundary particles: no pass needs a wall-wall pair
   std::vector<TaitEOS> eos_;
   RepulsiveWall wall_;
   SPSModel sps_;

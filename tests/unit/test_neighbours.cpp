@@ -34,12 +34,13 @@ std::vector<Vec> random_set(unsigned seed) {
 const Box kBox{Vec{{0.0, 0.0}}, Vec{{1.0, 0.5}}};
 
 // The list is built on positions sorted by cell, as the solver keeps them.
-void sort_and_build(NeighbourList& list, std::vector<Vec>& pos, bool parallel) {
+void sort_and_build(NeighbourList& list, std::vector<Vec>& pos, bool parallel,
+                    const std::vector<std::uint8_t>* passive = nullptr) {
   const auto order = list.sort_order(pos);
   std::vector<Vec> sorted(pos.size());
   for (std::size_t i = 0; i < pos.size(); ++i) sorted[i] = pos[order[i]];
   pos.swap(sorted);
-  list.build(pos, parallel);
+  list.build(pos, parallel, passive);
 }
 
 // The list's pairs against the brute force's for the same positions.
@@ -148,6 +149,29 @@ TEST(NeighbourList, SymmetricInteractionEqualsBruteForceAndIgnoresThreads) {
     }
     EXPECT_GT(wmax, 100.0);  // not vacuous: the sums have many terms of size ~ 1/h^2
   }
+}
+
+// With passive particles (walls), their pairs with each other are left out, no other pair.
+TEST(NeighbourList, LeavesOutPairsOfTwoPassiveParticles) {
+  auto pos = random_set(9);
+  NeighbourList list(kBox, 0.05, 0.005, false);
+  sort_and_build(list, pos, true);  // sorted first: the flags below belong to the sorted order
+  std::vector<std::uint8_t> passive(pos.size());
+  for (std::size_t i = 0; i < pos.size(); ++i) passive[i] = pos[i][0] < 0.3;
+  list.build(pos, true, &passive);
+  std::vector<std::set<std::uint32_t>> fast(pos.size()), brute(pos.size());
+  for_each_pair(OpenMPPolicy{}, list, pos, Collect{fast});
+  for_each_pair_brute_force(list, pos, Collect{brute});
+  std::size_t left_out = 0;
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    std::set<std::uint32_t> expected;
+    for (auto j : brute[i]) {
+      if (passive[i] && passive[j]) ++left_out;
+      else expected.insert(j);
+    }
+    EXPECT_EQ(fast[i], expected) << "particle " << i;
+  }
+  EXPECT_GT(left_out, 1000u);
 }
 
 TEST(NeighbourList, EqualsBruteForceOnRandomSet) { compare(false); }
