@@ -6,6 +6,9 @@
 namespace sedsph {
 
 struct TaitEOS {
+  // gamma = 7: binomial coefficients of (1 + e)^(1/7) - 1 for density_change()
+  static constexpr double kG = 1.0 / 7.0, kC1 = kG, kC2 = kC1 * (kG - 1) / 2, kC3 = kC2 * (kG - 2) / 3,
+                          kC4 = kC3 * (kG - 3) / 4;
   double rho0 = 1000, c0 = 10, gamma = 7, B = 0, inv_B = 0;
   TaitEOS() = default;
   TaitEOS(double rho0_, double c0_) : rho0(rho0_), c0(c0_), B(c0_ * c0_ * rho0_ / 7.0), inv_B(1.0 / B) {}
@@ -21,12 +24,20 @@ struct TaitEOS {
   // per pair, and pow() there cost a third of the force loop.
   double density_change(double dp) const {
     const double e = dp * inv_B;
-    if (std::fabs(e) < 1e-3) {
-      constexpr double g = 1.0 / 7.0;  // gamma = 7; binomial coefficients of (1 + e)^g - 1
-      constexpr double c1 = g, c2 = c1 * (g - 1) / 2, c3 = c2 * (g - 2) / 3, c4 = c3 * (g - 3) / 4;
-      return rho0 * e * (c1 + e * (c2 + e * (c3 + e * c4)));
-    }
+    if (std::fabs(e) < 1e-3) return rho0 * e * (kC1 + e * (kC2 + e * (kC3 + e * kC4)));
     return rho0 * (std::pow(1.0 + e, 1.0 / gamma) - 1.0);
+  }
+  // density_change(dp) and density_change(-dp) together, from the series' odd and even parts:
+  // the symmetric pair loop needs both signs of each pair's hydrostatic difference.
+  struct Both { double plus, minus; };
+  Both density_change_both(double dp) const {
+    const double e = dp * inv_B;
+    if (std::fabs(e) < 1e-3) {
+      const double e2 = e * e;
+      const double odd = rho0 * e * (kC1 + e2 * kC3), even = rho0 * e2 * (kC2 + e2 * kC4);
+      return {even + odd, even - odd};
+    }
+    return {density_change(dp), density_change(-dp)};
   }
   // Inverse: the density that gives pressure p above the background.
   double density(double p_minus_background) const {

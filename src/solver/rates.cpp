@@ -246,9 +246,9 @@ struct ForcePass {
       double dij = rhoi - rhoj, dji = rhoj - rhoi;
       if (cfg.diffusion == DensityDiffusion::Fourtakas) {  // not odd in r_ij: both sides
         const TaitEOS& e = eos[p.phase[i]];
-        const double gr = e.rho0 * dot(cfg.gravity, rij);
-        dij -= e.density_change(gr);
-        dji -= e.density_change(-gr);
+        const auto hydro = e.density_change_both(e.rho0 * dot(cfg.gravity, rij));
+        dij -= hydro.plus;
+        dji -= hydro.minus;
       }
       ai.drho += pair::density_diffusion(delta_h_c0, mj * in.inv_rho[j], dij, r2, F, inv_r2e);
       aj.drho += pair::density_diffusion(delta_h_c0, mi * in.inv_rho[i], dji, r2, F, inv_r2e);

@@ -79,5 +79,9 @@ TEST(EOS, DensityChangeSeriesMatchesPowerLaw) {
     const double dp = frac * e.B;
     const double exact = e.rho0 * std::expm1(std::log1p(frac) / 7.0);  // no cancellation
     EXPECT_NEAR(e.density_change(dp), exact, 1e-12 * std::fabs(exact)) << frac;
+    const double exact_minus = e.rho0 * std::expm1(std::log1p(-frac) / 7.0);
+    const auto both = e.density_change_both(dp);
+    EXPECT_NEAR(both.plus, exact, 1e-12 * std::fabs(exact)) << frac;
+    EXPECT_NEAR(both.minus, exact_minus, 1e-12 * std::fabs(exact_minus)) << frac;
   }
 }
