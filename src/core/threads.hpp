@@ -3,6 +3,7 @@
 // then spin at every barrier while the quota throttles them, and a run gets 100x slower. So the
 // default honours the quota; --threads or OMP_NUM_THREADS override it.
 #pragma once
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -22,6 +23,11 @@ struct ThreadChoice {
 // The thread count for a run: `requested` (> 0, from --threads) wins, then OMP_NUM_THREADS, then
 // the CPUs available to the process capped by the cgroup quota (rounded up, at least 1).
 ThreadChoice choose_threads(int requested);
+
+// Loops over the particles that do a few operations per particle (updates, bounds, checks) run
+// on one thread below this many particles: there a fork and join of the threads costs more
+// than the loop (the granular collapse, 880 particles, runs six such loops per step).
+inline constexpr std::size_t kParallelLoopMin = 4096;
 
 // choose_threads() applied with omp_set_num_threads; returns the choice.
 ThreadChoice apply_thread_policy(int requested);

@@ -379,7 +379,7 @@ int run_case(const Config& cfg, const RunOptions& opt) {
       out->frame(sim);
     }
     auto save_checkpoint = [&] {
-      sim.rebuild_neighbours();  // a restart starts from a fresh list: so does the run from here
+      sim.prepare_checkpoint();  // a restart starts from a fresh list: so does the run from here
       rs.time = sim.time(); rs.dt = sim.dt(); rs.step = sim.step_count();
       rs.escaped = sim.escaped(); rs.initial_fluid = sim.initial_fluid();
       rs.dt_limit = static_cast<std::uint32_t>(sim.dt_limit());

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/pair_loop.hpp"
+#include "core/threads.hpp"
 #include "physics/pair_terms.hpp"
 #include "physics/rheology.hpp"
 #include "solver/pair_physics.hpp"
@@ -359,7 +360,7 @@ void Simulation::update_rheology(std::uint32_t* neighbours) {
   }
   // Particles pass 1 skipped: Newtonian values (boundaries always, so that no stale value from
   // before a re-sort is written out or read back after a restart).
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
   for (std::size_t i = 0; i < n; ++i) {
     if (need_gradient_ && p.kind[i] == Kind::Fluid) continue;
     p.eta[i] = p.kind[i] == Kind::Fluid ? cfg_.phases[p.phase[i]].nu * p.rho[i] : 0.0;
@@ -373,7 +374,7 @@ void Simulation::compute_rates(double /*t*/) {
   const std::size_t n = p.size();
   // pressure from the EOS, and the per-particle inputs of the force pass
   pair_in_.resize(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
   for (std::size_t i = 0; i < n; ++i) {
     const bool active = p.kind[i] == Kind::Fluid || cfg_.boundary == BoundaryMethod::Dynamic;
     p.press[i] = active ? eos_[p.phase[i]].pressure(p.rho[i], p.p_background[i]) : 0.0;
@@ -421,7 +422,7 @@ void Simulation::compute_rates(double /*t*/) {
 
   // time-step bounds (MODEL.md §9)
   double fmax = 0, cmax = 0, smax = 0, numax = 0;
-#pragma omp parallel for reduction(max : fmax, cmax, smax, numax) schedule(static)
+#pragma omp parallel for reduction(max : fmax, cmax, smax, numax) schedule(static) if (n >= kParallelLoopMin)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] != Kind::Fluid) continue;
     fmax = std::max(fmax, norm(p.acc[i]));
@@ -436,7 +437,7 @@ void Simulation::compute_rates(double /*t*/) {
   const double visc_factor = cfg_.viscous_update == ViscousUpdate::Implicit ? cfg_.implicit_viscous_factor : 1.0;
   bounds_.viscous = numax > 0 && visc_factor > 0 ? visc_factor * 0.125 * h * h / numax : HUGE_VAL;
   std::uint64_t pairs = 0;
-#pragma omp parallel for reduction(+ : pairs) schedule(static)
+#pragma omp parallel for reduction(+ : pairs) schedule(static) if (n >= kParallelLoopMin)
   for (std::size_t i = 0; i < n; ++i) pairs += pair_count_[i];
   timings_.pairs += pairs;
   ++timings_.evaluations;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/threads.hpp"
 #include "solver/setup.hpp"
 
 namespace sedsph {
@@ -88,7 +89,7 @@ void Simulation::update_neighbours(bool force) {
   timings_.neighbours += seconds_since(t0);
 }
 
-void Simulation::rebuild_neighbours() {
+void Simulation::prepare_checkpoint() {
   update_neighbours(true);
   compute_rates(time_);
 }
@@ -126,7 +127,7 @@ double Simulation::step() {
   // The rates at t_n were evaluated at the end of the previous step (or in the constructor).
   TimeStepBounds b0 = bounds_;
   const bool implicit = cfg_.viscous_update == ViscousUpdate::Implicit;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
   for (std::size_t i = 0; i < n; ++i) {
     p.pos0[i] = p.pos[i]; p.vel0[i] = p.vel[i]; p.rho0[i] = p.rho[i];
     if (p.kind[i] == Kind::Fluid) p.vel[i] = p.vel0[i] + p.acc[i] * (0.5 * dt);
@@ -134,7 +135,7 @@ double Simulation::step() {
   // The half-step velocities get their viscous part too (with the start-of-step viscosities), so
   // that the half-step shear rates, and the viscosities from them, are those of a viscous flow.
   if (implicit) implicit_viscosity(0.5 * dt, 0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] == Kind::Fluid) {
       p.rho[i] = p.rho0[i] + 0.5 * dt * p.drho[i];
@@ -150,13 +151,13 @@ double Simulation::step() {
   compute_rates(time_ + 0.5 * dt);
   TimeStepBounds b1 = bounds_;
   const std::size_t n1 = p.size();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n1 >= kParallelLoopMin)
   for (std::size_t i = 0; i < n1; ++i)
     if (p.kind[i] == Kind::Fluid) p.vel[i] = p.vel0[i] + p.acc[i] * dt;
   // The laminar term taken implicitly over the whole step, at the half-step configuration, with
   // numerics.implicit_picard re-evaluations of the viscosities from the solved velocities.
   if (implicit) implicit_viscosity(dt, cfg_.implicit_picard);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n1 >= kParallelLoopMin)
   for (std::size_t i = 0; i < n1; ++i) {
     if (p.kind[i] == Kind::Fluid) {
       p.pos[i] = p.pos0[i] + (p.vel0[i] + p.vel[i]) * (0.5 * dt) + p.xsph[i] * dt;
@@ -206,11 +207,12 @@ double Simulation::step() {
 // Fluid particles outside the domain box are removed and counted (DualSPHysics's "excluded").
 void Simulation::remove_escaped() {
   const std::size_t n = p_.size();
-  std::vector<std::uint8_t> flag(n, 0);
+  auto escapes = [&](std::size_t i) { return p_.kind[i] == Kind::Fluid && !cfg_.domain.contains(p_.pos[i]); };
   std::size_t count = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (p_.kind[i] == Kind::Fluid && !cfg_.domain.contains(p_.pos[i])) { flag[i] = 1; ++count; }
-  if (!count) return;
+  for (std::size_t i = 0; i < n; ++i) count += escapes(i);
+  if (!count) return;  // the usual case: no allocation in the step
+  std::vector<std::uint8_t> flag(n, 0);
+  for (std::size_t i = 0; i < n; ++i) flag[i] = escapes(i);
   p_.remove_if_flagged(flag);
   neighbours_stale_ = true;
   escaped_ += count;

@@ -107,10 +107,12 @@ class Simulation {
   Stats stats() const;
   // Use the serial loop policy instead of OpenMP (tests compare the two).
   void set_serial(bool s) { serial_ = s; }
-  // Sort particles by cell, rebuild the neighbour list and evaluate the rates again: what a run
-  // does before it writes a checkpoint, so that a restart (which starts from a fresh list)
-  // continues bit for bit. The steps rebuild the list only when it is no longer valid.
-  void rebuild_neighbours();
+  // Sort particles by cell and rebuild the neighbour list now (the steps rebuild it only when it
+  // is no longer valid for the positions).
+  void rebuild_neighbours() { update_neighbours(true); }
+  // Rebuild the neighbour list and evaluate the rates again: what a run does before it writes a
+  // checkpoint, so that a restart (which starts from a fresh list) continues bit for bit.
+  void prepare_checkpoint();
 
   // Per-evaluation time-step bounds (MODEL.md §9), from the last compute_rates().
   TimeStepBounds bounds() const { return bounds_; }
