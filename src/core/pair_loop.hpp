@@ -6,7 +6,8 @@
 //                                                   symmetric: called once for each unordered pair
 //                                                   (i, nb.j) within the support (either wanted);
 //                                                   it updates the accumulators of the sides it wants.
-// The pairs come from a NeighbourList that is valid for the positions. The loop visits each pair
+// The pairs come from a NeighbourList that is valid for the positions (without the pairs of two
+// passive particles, if it was built so: the solver's list has no wall-wall pair). The loop visits each pair
 // once (the list is halved) and keeps every particle's accumulator in an array; stripes of cells
 // of one colour run in parallel (a pair reaches at most the next stripe, so no two threads write
 // to one particle), so the order of every sum, and the results, do not depend on the threads.
