@@ -1,5 +1,5 @@
-// Micro-benchmarks (Google Benchmark): neighbour-grid rebuild, the pair loop's own cost (the
-// candidate sweep with a counting interaction, with and without the kernel values), one rate
+// Micro-benchmarks (Google Benchmark): the cell sort and neighbour-list rebuild, the pair loop's
+// own cost (the list walk with a counting interaction, with and without the kernel values), one rate
 // evaluation (density and force loops), one whole symplectic step, on the dam-break case at
 // dx = L/40.
 #include <benchmark/benchmark.h>
