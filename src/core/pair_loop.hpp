@@ -33,6 +33,9 @@ struct Neighbour {
   double r2, r, F, W;
 };
 
+// The same pair seen from j: neighbour i, r_ji = -r_ij.
+inline Neighbour seen_from_j(const Neighbour& nb, std::uint32_t i) { return {i, nb.rij * -1.0, nb.r2, nb.r, nb.F, nb.W}; }
+
 // No kernel: the loop fills only the geometry.
 struct NoKernel {
   double W(double) const { return 0.0; }
@@ -94,7 +97,7 @@ void for_each_pair(Policy, const NeighbourList& list, const std::vector<Vec>& po
       for (std::size_t q = 0; q < k; ++q) {
         const Neighbour& f = nbs[q];
         if (wi) ia.pair(i, f, ai);
-        if (ia.wants(f.j)) ia.pair(f.j, Neighbour{i, f.rij * -1.0, f.r2, f.r, f.F, f.W}, acc[f.j]);
+        if (ia.wants(f.j)) ia.pair(f.j, seen_from_j(f, i), acc[f.j]);
       }
     }
     acc[i] = ai;

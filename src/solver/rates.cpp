@@ -38,7 +38,7 @@ struct GradientPass {
     const bool fi = p.kind[i] == Kind::Fluid, fj = p.kind[j] == Kind::Fluid;
     if (!(fi && fj)) {
       if (fi) wall_pair(i, nb, ai);
-      if (fj) wall_pair(j, Neighbour{static_cast<std::uint32_t>(i), nb.rij * -1.0, nb.r2, nb.r, nb.F, nb.W}, aj);
+      if (fj) wall_pair(j, seen_from_j(nb, static_cast<std::uint32_t>(i)), aj);
       return;
     }
     ++ai.count; ++aj.count;
@@ -48,16 +48,23 @@ struct GradientPass {
     // (both signs flip), with V_i.
     const double Vi = p.mass[i] / p.rho[i], Vj = p.mass[j] / p.rho[j];
     const Vec du = p.vel[j] - p.vel[i];
-    const Tensor2 g{du[0] * rij[0] * F, du[0] * rij[1] * F, du[1] * rij[0] * F, du[1] * rij[1] * F};
+    const Tensor2 g = gradient_term(du, rij, F);
     add(ai.G, g, Vj); add(aj.G, g, Vi);
     if (correct) {
-      const Tensor2 m{-rij[0] * rij[0] * F, -rij[0] * rij[1] * F, -rij[1] * rij[0] * F, -rij[1] * rij[1] * F};
+      const Tensor2 m = moment_term(rij, F);
       add(ai.M, m, Vj); add(aj.M, m, Vi);
     }
     const double W = nb.W;  // the concentration C counts fluid neighbours only
     ai.wsum += W; aj.wsum += W;
     if (phases[p.phase[j]].sediment) ai.wsed += W;
     if (phases[p.phase[i]].sediment) aj.wsed += W;
+  }
+  // (u_j - u_i) (x) r_ij F, and the renormalisation's -r_ij (x) r_ij F; each enters times V.
+  static Tensor2 gradient_term(const Vec& du, const Vec& rij, double F) {
+    return {du[0] * rij[0] * F, du[0] * rij[1] * F, du[1] * rij[0] * F, du[1] * rij[1] * F};
+  }
+  static Tensor2 moment_term(const Vec& rij, double F) {
+    return {-rij[0] * rij[0] * F, -rij[0] * rij[1] * F, -rij[1] * rij[0] * F, -rij[1] * rij[1] * F};
   }
   static void add(Tensor2& t, const Tensor2& d, double s) { t.xx += d.xx * s; t.xz += d.xz * s; t.zx += d.zx * s; t.zz += d.zz * s; }
   // Fluid i, boundary j: counted; with boundary.wall_shear, no-slip walls shear the fluid: they
@@ -70,13 +77,8 @@ struct GradientPass {
     const Vec& rij = nb.rij;
     const double F = nb.F;
     const double V = p.mass[j] / p.rho[j];
-    const Vec du = no_slip_velocity(p, i, j, rij, dx) - p.vel[i];
-    a.G.xx += V * du[0] * rij[0] * F; a.G.xz += V * du[0] * rij[1] * F;
-    a.G.zx += V * du[1] * rij[0] * F; a.G.zz += V * du[1] * rij[1] * F;
-    if (correct) {
-      a.M.xx -= V * rij[0] * rij[0] * F; a.M.xz -= V * rij[0] * rij[1] * F;
-      a.M.zx -= V * rij[1] * rij[0] * F; a.M.zz -= V * rij[1] * rij[1] * F;
-    }
+    add(a.G, gradient_term(no_slip_velocity(p, i, j, rij, dx) - p.vel[i], rij, F), V);
+    if (correct) add(a.M, moment_term(rij, F), V);
   }
   void end(std::size_t i, Acc& a) const {
     if (neighbours) neighbours[i] = a.count;
@@ -185,7 +187,7 @@ struct ForcePass {
     const std::size_t j = nb.j;
     if (p.kind[i] == Kind::Fluid && p.kind[j] == Kind::Fluid) return fluid_pair(i, nb, ai, aj);
     if (wants(i)) one_sided(i, nb, ai);
-    if (wants(j)) one_sided(j, Neighbour{static_cast<std::uint32_t>(i), nb.rij * -1.0, nb.r2, nb.r, nb.F, nb.W}, aj);
+    if (wants(j)) one_sided(j, seen_from_j(nb, static_cast<std::uint32_t>(i)), aj);
   }
 
   [[gnu::always_inline]] void fluid_pair(std::size_t i, const Neighbour& nb, Acc& ai, Acc& aj) const {
@@ -236,13 +238,8 @@ struct ForcePass {
     }
     ai.a += f * mj;
     aj.a -= f * mi;  // r_ji = -r_ij
-    if (cfg.continuity == ContinuityForm::Grenier) {
-      ai.drho += pair::continuity_grenier(rhoi, mj, in.inv_rho[j], ur, F);
-      aj.drho += pair::continuity_grenier(rhoj, mi, in.inv_rho[i], ur, F);
-    } else {
-      ai.drho += pair::continuity_classic(mj, ur, F);
-      aj.drho += pair::continuity_classic(mi, ur, F);
-    }
+    ai.drho += continuity(i, j, ur, F);
+    aj.drho += continuity(j, i, ur, F);  // u_ji . r_ji = u_ij . r_ij
     if (cfg.diffusion != DensityDiffusion::None && !interface) {
       double dij = rhoi - rhoj, dji = rhoj - rhoi;
       if (cfg.diffusion == DensityDiffusion::Fourtakas) {  // not odd in r_ij: both sides
