@@ -36,6 +36,7 @@ void Particles::permute(const std::vector<std::uint32_t>& perm) {
   // One scratch buffer per element type, reused across fields.
   std::vector<Vec> tv; std::vector<double> td; std::vector<Kind> tk;
   std::vector<std::uint8_t> t8; std::vector<std::uint16_t> t16; std::vector<std::uint32_t> t32;
+  std::vector<SymTensor> ts;
   for_each_state_field(*this, [&](auto& v) {
     using T = typename std::decay_t<decltype(v)>::value_type;
     if constexpr (std::is_same_v<T, Vec>) permute_field(v, perm, tv);
@@ -43,6 +44,7 @@ void Particles::permute(const std::vector<std::uint32_t>& perm) {
     else if constexpr (std::is_same_v<T, Kind>) permute_field(v, perm, tk);
     else if constexpr (std::is_same_v<T, std::uint8_t>) permute_field(v, perm, t8);
     else if constexpr (std::is_same_v<T, std::uint16_t>) permute_field(v, perm, t16);
+    else if constexpr (std::is_same_v<T, SymTensor>) permute_field(v, perm, ts);
     else permute_field(v, perm, t32);
   });
 }

@@ -27,6 +27,8 @@ struct Particles {
   // integrator start-of-step copies
   std::vector<Vec> pos0, vel0;
   std::vector<double> rho0;
+  // SPS stress / rho that the next evaluation uses when it is lagged (numerics.sps_stress)
+  std::vector<SymTensor> sps_lagged;
 
   // --- derived per evaluation ---
   std::vector<double> press;           // from the EOS
@@ -57,7 +59,7 @@ template <class P, class F>
 void for_each_state_field(P& p, F&& f) {
   f(p.pos); f(p.vel); f(p.rho); f(p.mass); f(p.p_background); f(p.kind); f(p.phase);
   f(p.layer); f(p.no_slip); f(p.motion); f(p.id); f(p.normal); f(p.wall_dist); f(p.spacing);
-  f(p.pos0); f(p.vel0); f(p.rho0);
+  f(p.pos0); f(p.vel0); f(p.rho0); f(p.sps_lagged);
 }
 
 }  // namespace sedsph

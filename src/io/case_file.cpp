@@ -220,6 +220,7 @@ double polyline_length(const std::vector<Vec>& pts, bool closed) {
 Config build_config(const toml::table& top, const std::string& file) {
   Config cfg;
   bool pressure_given = false;
+  const toml::node* sps_stress_node = nullptr;  // for the cross-key check below
   cfg.source_file = file;
   const toml::table empty;
   Reader root(top, "", file, nullptr);
@@ -268,6 +269,9 @@ Config build_config(const toml::table& top, const std::string& file) {
       cfg.pressure_gradient = r.choice<PressureForm>("pressure_gradient", PressureForm::Symmetric,
                                                      {{"grenier", PressureForm::Grenier}, {"symmetric", PressureForm::Symmetric}});
     cfg.sps = r.boolean("sps", false);
+    cfg.sps_stress = r.choice<SpsStress>("sps_stress", SpsStress::Current,
+                                         {{"current", SpsStress::Current}, {"lagged", SpsStress::Lagged}});
+    sps_stress_node = r.has("sps_stress") ? r.node("sps_stress") : nullptr;
     cfg.artificial_alpha = r.number("artificial_viscosity", 0.0, 0.0, 10.0);
     cfg.diffusion = r.choice<DensityDiffusion>("density_diffusion", DensityDiffusion::None,
         {{"none", DensityDiffusion::None}, {"molteni", DensityDiffusion::MolteniColagrossi},
@@ -348,6 +352,11 @@ Config build_config(const toml::table& top, const std::string& file) {
                                                                                      : PressureForm::Symmetric;
   }
   if (cfg.phases.size() > 250) root.fail(top.get("phase"), "phase", "at most 250 phases");
+  if (cfg.sps_stress == SpsStress::Lagged)
+    for (const auto& ph : cfg.phases)
+      if (ph.is_sediment())
+        throw CaseError(where(sps_stress_node, file) + ": key 'numerics.sps_stress': \"lagged\" is for water-only cases "
+                        "(the HBP viscosity of phase \"" + ph.name + "\" needs the current velocity gradient); use \"current\"");
 
   for (const toml::table* t : table_array(root, "fluid")) {
     Reader r(*t, "fluid", file, t);
@@ -466,7 +475,8 @@ std::string to_toml(const Config& c) {
                                     {"h_swl", c.h_swl},
                                     {"continuity", c.continuity == ContinuityForm::Grenier ? "grenier" : "classic"},
                                     {"pressure_gradient", c.pressure_gradient == PressureForm::Grenier ? "grenier" : "symmetric"},
-                                    {"sps", c.sps}, {"artificial_viscosity", c.artificial_alpha},
+                                    {"sps", c.sps}, {"sps_stress", c.sps_stress == SpsStress::Lagged ? "lagged" : "current"},
+                                    {"artificial_viscosity", c.artificial_alpha},
                                     {"density_diffusion", diff}, {"density_diffusion_delta", c.diffusion_delta},
                                     {"xsph", c.xsph}, {"interface_k", c.interface_k},
                                     {"hydrostatic_init", c.hydrostatic_init},

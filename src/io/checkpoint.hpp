@@ -15,7 +15,7 @@
 
 namespace sedsph {
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: the lagged SPS stress is a state field
 
 // Everything besides the particles that a run needs to continue exactly.
 struct RunState {

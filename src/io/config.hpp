@@ -19,6 +19,9 @@ enum class BoundaryMethod { Repulsive, Dynamic, Extrapolated };
 enum class DensityDiffusion { None, MolteniColagrossi, Fourtakas };
 enum class Rheology { Newtonian, HBP };
 enum class YieldPressure { Total, MinusBackground };
+// SPS stress in the momentum equation: from this evaluation's velocity gradient (a gradient pass
+// before the force pass), or from the previous evaluation's (summed in the force pass itself).
+enum class SpsStress { Current, Lagged };
 
 struct PhaseConfig {
   std::string name;
@@ -82,6 +85,7 @@ struct Config {
   ContinuityForm continuity = ContinuityForm::Grenier;
   PressureForm pressure_gradient = PressureForm::Symmetric;  // case default: Grenier at a density jump
   bool sps = false;
+  SpsStress sps_stress = SpsStress::Current;
   double artificial_alpha = 0;  // Monaghan artificial viscosity; 0 -> off
   DensityDiffusion diffusion = DensityDiffusion::None;
   double diffusion_delta = 0.1;

@@ -30,15 +30,17 @@ struct TaitEOS {
   // density_change(dp) and density_change(-dp) together, from the series' odd and even parts:
   // the symmetric pair loop needs both signs of each pair's hydrostatic difference.
   struct Both { double plus, minus; };
-  Both density_change_both(double dp) const {
+  [[gnu::always_inline]] Both density_change_both(double dp) const {
     const double e = dp * inv_B;
-    if (std::fabs(e) < 1e-3) {
+    if (std::fabs(e) < 1e-3) [[likely]] {
       const double e2 = e * e;
       const double odd = rho0 * e * (kC1 + e2 * kC3), even = rho0 * e2 * (kC2 + e2 * kC4);
       return {even + odd, even - odd};
     }
-    return {density_change(dp), density_change(-dp)};
+    return density_change_pow_both(dp);
   }
+  // Beyond the series' range (kept out of the pair loop's inlined code).
+  [[gnu::noinline]] Both density_change_pow_both(double dp) const { return {density_change(dp), density_change(-dp)}; }
   // Inverse: the density that gives pressure p above the background.
   double density(double p_minus_background) const {
     return rho0 * std::pow(1.0 + p_minus_background / B, 1.0 / gamma);

@@ -42,10 +42,13 @@ inline std::vector<PhaseData> phase_data(const Config& cfg) {
 // of the phases' nu; sediment-sediment the harmonic mean of the effective viscosities over the
 // mean density (P-19); water-sediment Owen's mixture viscosity at the pair's mean concentration
 // (P-20, P-21). Symmetric in i and j.
-inline double pair_viscosity(const std::vector<PhaseData>& phases, const Particles& p, std::size_t i, std::size_t j) {
+[[gnu::always_inline]] inline double sediment_pair_viscosity(const Particles& p, std::size_t i, std::size_t j) {
+  return rheology::harmonic_mean(p.eta[i], p.eta[j]) / (0.5 * (p.rho[i] + p.rho[j]));
+}
+[[gnu::always_inline]] inline double pair_viscosity(const std::vector<PhaseData>& phases, const Particles& p, std::size_t i, std::size_t j) {
   const PhaseData& pi = phases[p.phase[i]];
   const PhaseData& pj = phases[p.phase[j]];
-  if (pi.sediment && pj.sediment) return rheology::harmonic_mean(p.eta[i], p.eta[j]) / (0.5 * (p.rho[i] + p.rho[j]));
+  if (pi.sediment && pj.sediment) return sediment_pair_viscosity(p, i, j);
   if (!pi.sediment && !pj.sediment) return 0.5 * (pi.nu + pj.nu);
   const PhaseData& w = pi.sediment ? pj : pi;
   const PhaseData& s = pi.sediment ? pi : pj;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <type_traits>
 
 #include "core/pair_loop.hpp"
 #include "core/threads.hpp"
@@ -17,38 +18,27 @@ namespace sedsph {
 
 namespace {
 
-struct GradientPass {
+// Sums of the velocity gradient (MODEL.md §5): G_i = sum V_j (u_j - u_i) (x) grad_i W, the
+// renormalisation moment M, the kernel sums of the concentration C (P-21) and the neighbour count.
+// Shared by the gradient pass and by the force pass when it carries the lagged SPS stress.
+struct GradientSums { Tensor2 G, M; double wsum = 0, wsed = 0; std::uint32_t count = 0; };
+
+struct VelocityGradient {
   const Particles& p;
   const std::vector<PhaseData>& phases;
-  const SPSModel& sps;
-  bool use_sps;
-  bool correct;  // renormalise with M = -sum V_j r_ij (x) grad W (exact for linear fields)
+  bool correct;     // renormalise with M = -sum V_j r_ij (x) grad W (exact for linear fields)
   bool wall_shear;  // no-slip wall particles enter the gradient
   double dx;
-  Particles& out;
-  std::uint32_t* neighbours;  // if set: the number of neighbours of each i (sizes the implicit solve's rows)
 
-  struct Acc { Tensor2 G, M; double wsum = 0, wsed = 0; std::uint32_t count = 0; };
-  bool wants(std::size_t i) const { return p.kind[i] == Kind::Fluid; }
-  Acc begin(std::size_t) const { return {}; }
-  // Each pair once (core/pair_loop.hpp): between fluid particles both sides' sums from the
-  // pair's shared terms; with a boundary particle the one-sided term for the fluid side.
-  [[gnu::always_inline]] void pair_both(std::size_t i, const Neighbour& nb, Acc& ai, Acc& aj) const {
+  // A pair of fluid particles, both sides' sums from the pair's shared terms: for j the same
+  // u_j - u_i and r_ij (both signs flip), with V_i.
+  [[gnu::always_inline]] void fluid_pair(std::size_t i, const Neighbour& nb, GradientSums& ai, GradientSums& aj) const {
     const std::size_t j = nb.j;
-    const bool fi = p.kind[i] == Kind::Fluid, fj = p.kind[j] == Kind::Fluid;
-    if (!(fi && fj)) {
-      if (fi) wall_pair(i, nb, ai);
-      if (fj) wall_pair(j, seen_from_j(nb, static_cast<std::uint32_t>(i)), aj);
-      return;
-    }
     ++ai.count; ++aj.count;
     const Vec& rij = nb.rij;
     const double F = nb.F;
-    // MODEL.md §5: G_i = sum V_j (u_j - u_i) (x) grad_i W; for j the same u_j - u_i and r_ij
-    // (both signs flip), with V_i.
     const double Vi = p.mass[i] / p.rho[i], Vj = p.mass[j] / p.rho[j];
-    const Vec du = p.vel[j] - p.vel[i];
-    const Tensor2 g = gradient_term(du, rij, F);
+    const Tensor2 g = gradient_term(p.vel[j] - p.vel[i], rij, F);
     add(ai.G, g, Vj); add(aj.G, g, Vi);
     if (correct) {
       const Tensor2 m = moment_term(rij, F);
@@ -59,18 +49,10 @@ struct GradientPass {
     if (phases[p.phase[j]].sediment) ai.wsed += W;
     if (phases[p.phase[i]].sediment) aj.wsed += W;
   }
-  // (u_j - u_i) (x) r_ij F, and the renormalisation's -r_ij (x) r_ij F; each enters times V.
-  static Tensor2 gradient_term(const Vec& du, const Vec& rij, double F) {
-    return {du[0] * rij[0] * F, du[0] * rij[1] * F, du[1] * rij[0] * F, du[1] * rij[1] * F};
-  }
-  static Tensor2 moment_term(const Vec& rij, double F) {
-    return {-rij[0] * rij[0] * F, -rij[0] * rij[1] * F, -rij[1] * rij[0] * F, -rij[1] * rij[1] * F};
-  }
-  static void add(Tensor2& t, const Tensor2& d, double s) { t.xx += d.xx * s; t.xz += d.xz * s; t.zx += d.zx * s; t.zz += d.zz * s; }
   // Fluid i, boundary j: counted; with boundary.wall_shear, no-slip walls shear the fluid: they
   // enter with Morris's extrapolated velocity (and the volume of the viscous sum). Off by
   // default, as in SPHysics.
-  void wall_pair(std::size_t i, const Neighbour& nb, Acc& a) const {
+  void wall_pair(std::size_t i, const Neighbour& nb, GradientSums& a) const {
     const std::size_t j = nb.j;
     ++a.count;
     if (!(p.no_slip[j] && wall_shear)) return;
@@ -80,20 +62,58 @@ struct GradientPass {
     add(a.G, gradient_term(no_slip_velocity(p, i, j, rij, dx) - p.vel[i], rij, F), V);
     if (correct) add(a.M, moment_term(rij, F), V);
   }
+  // The gradient: G, or G M^-1 where the inverse exists (not near free surfaces).
+  Tensor2 gradient(const GradientSums& a) const {
+    if (!correct) return a.G;
+    const double det = a.M.xx * a.M.zz - a.M.xz * a.M.zx;
+    if (std::fabs(det) <= 0.1) return a.G;
+    const Tensor2 Mi{a.M.zz / det, -a.M.xz / det, -a.M.zx / det, a.M.xx / det};
+    const Tensor2& G = a.G;
+    return {G.xx * Mi.xx + G.xz * Mi.zx, G.xx * Mi.xz + G.xz * Mi.zz, G.zx * Mi.xx + G.zz * Mi.zx,
+            G.zx * Mi.xz + G.zz * Mi.zz};
+  }
+
+  // (u_j - u_i) (x) r_ij F, and the renormalisation's -r_ij (x) r_ij F; each enters times V.
+  static Tensor2 gradient_term(const Vec& du, const Vec& rij, double F) {
+    return {du[0] * rij[0] * F, du[0] * rij[1] * F, du[1] * rij[0] * F, du[1] * rij[1] * F};
+  }
+  static Tensor2 moment_term(const Vec& rij, double F) {
+    return {-rij[0] * rij[0] * F, -rij[0] * rij[1] * F, -rij[1] * rij[0] * F, -rij[1] * rij[1] * F};
+  }
+  static void add(Tensor2& t, const Tensor2& d, double s) { t.xx += d.xx * s; t.xz += d.xz * s; t.zx += d.zx * s; t.zz += d.zz * s; }
+};
+
+VelocityGradient velocity_gradient(const Config& cfg, const Particles& p, const std::vector<PhaseData>& phases) {
+  return {p, phases, cfg.gradient_correction, cfg.wall_shear && cfg.boundary != BoundaryMethod::Dynamic, cfg.dx};
+}
+
+struct GradientPass {
+  VelocityGradient vg;
+  const std::vector<PhaseData>& phases;
+  const SPSModel& sps;
+  bool use_sps;
+  Particles& out;
+  std::uint32_t* neighbours;  // if set: the number of neighbours of each i (sizes the implicit solve's rows)
+
+  using Acc = GradientSums;
+  bool wants(std::size_t i) const { return vg.p.kind[i] == Kind::Fluid; }
+  Acc begin(std::size_t) const { return {}; }
+  // Each pair once (core/pair_loop.hpp): between fluid particles both sides' sums; with a
+  // boundary particle the one-sided term for the fluid side.
+  [[gnu::always_inline]] void pair_both(std::size_t i, const Neighbour& nb, Acc& ai, Acc& aj) const {
+    const std::size_t j = nb.j;
+    const bool fi = vg.p.kind[i] == Kind::Fluid, fj = vg.p.kind[j] == Kind::Fluid;
+    if (fi && fj) return vg.fluid_pair(i, nb, ai, aj);
+    if (fi) vg.wall_pair(i, nb, ai);
+    if (fj) vg.wall_pair(j, seen_from_j(nb, static_cast<std::uint32_t>(i)), aj);
+  }
   void end(std::size_t i, Acc& a) const {
+    const Particles& p = vg.p;
     if (neighbours) neighbours[i] = a.count;
     const PhaseData& ph = phases[p.phase[i]];
-    if (correct) {  // G <- G M^-1 where the inverse exists (not near free surfaces)
-      const double det = a.M.xx * a.M.zz - a.M.xz * a.M.zx;
-      if (std::fabs(det) > 0.1) {
-        const Tensor2 Mi{a.M.zz / det, -a.M.xz / det, -a.M.zx / det, a.M.xx / det};
-        const Tensor2 G = a.G;
-        a.G.xx = G.xx * Mi.xx + G.xz * Mi.zx; a.G.xz = G.xx * Mi.xz + G.xz * Mi.zz;
-        a.G.zx = G.zx * Mi.xx + G.zz * Mi.zx; a.G.zz = G.zx * Mi.xz + G.zz * Mi.zz;
-      }
-    }
+    const Tensor2 G = vg.gradient(a);
     out.conc[i] = a.wsum > 0 ? a.wsed / a.wsum : (ph.sediment ? 1.0 : 0.0);  // P-21
-    const double shear = rheology::shear_rate(a.G);
+    const double shear = rheology::shear_rate(G);
     out.shear_rate[i] = shear;
     if (ph.sediment) {
       // p' of MODEL.md §5: the total pressure (dry) or the part above the pore-water background
@@ -105,7 +125,7 @@ struct GradientPass {
     } else {
       out.tau_y[i] = 0;
       out.eta[i] = ph.nu * p.rho[i];
-      out.sps[i] = use_sps ? sps.stress_over_rho(a.G) : SymTensor{};
+      out.sps[i] = use_sps ? sps.stress_over_rho(G) : SymTensor{};
     }
   }
 };
@@ -145,6 +165,15 @@ struct CountPass {
   void end(std::size_t i, Acc& a) const { count[i] = a.n; }
 };
 
+// The phases of a case, resolved once per run: the force pass is compiled for each (one source),
+// so that a single-phase case's pair function has no per-pair phase lookups, interface test or
+// mixed-pair viscosity.
+enum class PhaseMix { OneNewtonian, OneHBP, Many };
+
+// FusedSps (numerics.sps_stress = "lagged", water only): the pass also sums the velocity
+// gradient and leaves in out.sps the SPS stress that the next evaluation uses, as DualSPHysics
+// does; the gradient pass is then not needed.
+template <PhaseMix Mix, bool FusedSps>
 struct ForcePass {
   const Particles& p;
   const std::vector<PhaseData>& phases;
@@ -159,8 +188,15 @@ struct ForcePass {
   double h, eta2, delta_h_c0;
   bool dynamic_bc, extrapolated_bc, implicit_viscosity;
   ViscousCSR* csr;  // implicit viscosity: the rows' neighbours and geometric weights (else null)
+  const std::vector<SymTensor>& sps_in;  // the SPS stress / rho of the momentum equation
+  const VelocityGradient& vg;            // FusedSps: the gradient sums
+  const SPSModel& sps_model;
 
-  struct Acc { Vec a; double drho = 0, drho_wall = 0; Vec xsph; double sigma = 0, nu = 0; std::uint32_t pairs = 0; std::size_t k = 0; };
+  struct Empty {};
+  struct Acc {
+    Vec a; double drho = 0, drho_wall = 0; Vec xsph; double sigma = 0, nu = 0; std::uint32_t pairs = 0; std::size_t k = 0;
+    [[no_unique_address]] std::conditional_t<FusedSps, GradientSums, Empty> grad;
+  };
   bool wants(std::size_t i) const { return p.kind[i] == Kind::Fluid || dynamic_bc; }
   Acc begin(std::size_t i) const {
     Acc a;
@@ -195,17 +231,20 @@ struct ForcePass {
     const Vec& rij = nb.rij;
     const double r2 = nb.r2, F = nb.F;
     ++ai.pairs; ++aj.pairs;
+    if constexpr (FusedSps) vg.fluid_pair(i, nb, ai.grad, aj.grad);
     const double mi = p.mass[i], mj = p.mass[j];
     const double inv_r2e = 1.0 / (r2 + eta2);
     const Vec uij = p.vel[i] - p.vel[j];
     const double ur = dot(uij, rij);  // = u_ji . r_ji
     const double sig = std::fabs(ur) * inv_r2e;
     ai.sigma = std::max(ai.sigma, sig); aj.sigma = std::max(aj.sigma, sig);
-    const PhaseData& pi = phases[p.phase[i]];
-    const PhaseData& pj = phases[p.phase[j]];
+    constexpr bool kMany = Mix == PhaseMix::Many;
+    const std::uint8_t phi = kMany ? p.phase[i] : 0, phj = kMany ? p.phase[j] : 0;
+    const PhaseData& pi = phases[phi];
+    const PhaseData& pj = phases[phj];
     const double rhoi = p.rho[i], rhoj = p.rho[j];
     const double inv_rho_ij = in.inv_rho[i] * in.inv_rho[j];
-    const bool interface = p.phase[i] != p.phase[j];
+    const bool interface = kMany && phi != phj;
     // pressure (P-10) with the interface term (P-11) between different phases: the factor of
     // r_ij per unit neighbour mass, the same for both sides
     const double R = interface ? pair::interface_term(cfg.interface_k, pi.rho0, pj.rho0, out.press[i], out.press[j], inv_rho_ij) : 0.0;
@@ -214,7 +253,10 @@ struct ForcePass {
                     : pair::pressure_factor(1.0, in.p_rho2[i], in.p_rho2[j], R, F);
     // pair viscosity (MODEL.md §6); with the implicit update the laminar term is left to
     // Simulation::implicit_viscosity and sets no time-step bound
-    const double nu_ij = pair_viscosity(phases, out, i, j);
+    double nu_ij;
+    if constexpr (Mix == PhaseMix::OneNewtonian) nu_ij = pi.nu;  // = the mean of two equal values
+    else if constexpr (Mix == PhaseMix::OneHBP) nu_ij = sediment_pair_viscosity(out, i, j);
+    else nu_ij = pair_viscosity(phases, out, i, j);
     if (!implicit_viscosity) {
       const double lam = pair::laminar_factor(1.0, nu_ij, rhoi, rhoj, r2, F, inv_r2e);
       ai.a += uij * (mj * lam);
@@ -230,8 +272,8 @@ struct ForcePass {
     }
     Vec f = rij * fr;
     if (cfg.sps && !pi.sediment && !pj.sediment) {  // SPS stress (P-8)
-      const SymTensor& ti = out.sps[i];
-      const SymTensor& tj = out.sps[j];
+      const SymTensor& ti = sps_in[i];
+      const SymTensor& tj = sps_in[j];
       const double ri = in.inv_rho[i], rj = in.inv_rho[j];
       const SymTensor t{ti.xx * ri + tj.xx * rj, ti.xz * ri + tj.xz * rj, ti.zz * ri + tj.zz * rj};
       f += t.dot(rij) * F;
@@ -243,7 +285,7 @@ struct ForcePass {
     if (cfg.diffusion != DensityDiffusion::None && !interface) {
       double dij = rhoi - rhoj, dji = rhoj - rhoi;
       if (cfg.diffusion == DensityDiffusion::Fourtakas) {  // not odd in r_ij: both sides
-        const TaitEOS& e = eos[p.phase[i]];
+        const TaitEOS& e = eos[phi];
         const auto hydro = e.density_change_both(e.rho0 * dot(cfg.gravity, rij));
         dij -= hydro.plus;
         dji -= hydro.minus;
@@ -269,6 +311,7 @@ struct ForcePass {
       if (fj) a.drho += continuity(i, j, dot(p.vel[i] - p.vel[j], rij), F);
       return;
     }
+    if constexpr (FusedSps) vg.wall_pair(i, nb, a.grad);
     const double inv_r2e = 1.0 / (r2 + eta2);
     const Vec uij = p.vel[i] - p.vel[j];
     const double ur = dot(uij, rij);
@@ -328,6 +371,11 @@ struct ForcePass {
     sigma[i] = a.sigma;
     nu_max[i] = a.nu;
     if (p.kind[i] != Kind::Fluid) { out.acc[i] = Vec{}; return; }
+    if constexpr (FusedSps) {  // water only (the case file checks it)
+      const Tensor2 G = vg.gradient(a.grad);
+      out.shear_rate[i] = rheology::shear_rate(G);
+      out.sps[i] = sps_model.stress_over_rho(G);
+    }
     if (phases[p.phase[i]].frozen) {
       out.acc[i] = Vec{};
       out.xsph[i] = Vec{};
@@ -348,9 +396,7 @@ void Simulation::update_rheology(std::uint32_t* neighbours) {
   const auto& phases = phases_;
   if (need_gradient_) {
     with_kernel(cfg_.kernel, cfg_.h(), [&](const auto& kernel) {
-      GradientPass g{p, phases, sps_, cfg_.sps, cfg_.gradient_correction,
-                                                    cfg_.wall_shear && cfg_.boundary != BoundaryMethod::Dynamic,
-                                                    cfg_.dx, p, neighbours};
+      GradientPass g{velocity_gradient(cfg_, p, phases_), phases, sps_, cfg_.sps, p, neighbours};
       if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, g);
       else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, g);
     });
@@ -410,11 +456,20 @@ void Simulation::compute_rates(double /*t*/) {
       if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, w);
       else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, w);
     }
-    ForcePass f{p, phases_, cfg_, wall_, eos_, pair_in_, p, sigma_, nu_max_, pair_count_, h, eta2,
-                   cfg_.diffusion_delta * h * c0_, cfg_.boundary == BoundaryMethod::Dynamic, extrapolated,
-                   implicit, implicit ? &csr_ : nullptr};
-    if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, f);
-    else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, f);
+    const VelocityGradient vg = velocity_gradient(cfg_, p, phases_);
+    auto force_pass = [&](auto mix, auto fused) {
+      ForcePass<decltype(mix)::value, decltype(fused)::value> f{p, phases_, cfg_, wall_, eos_, pair_in_, p, sigma_, nu_max_, pair_count_, h, eta2,
+                                          cfg_.diffusion_delta * h * c0_, cfg_.boundary == BoundaryMethod::Dynamic,
+                                          extrapolated, implicit, implicit ? &csr_ : nullptr,
+                                          fused_sps_ ? p.sps_lagged : p.sps, vg, sps_};
+      if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, f);
+      else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, f);
+    };
+    using One = std::integral_constant<PhaseMix, PhaseMix::OneNewtonian>;
+    using Many = std::integral_constant<PhaseMix, PhaseMix::Many>;
+    if (phases_.size() == 1 && phases_[0].sediment) force_pass(std::integral_constant<PhaseMix, PhaseMix::OneHBP>{}, std::false_type{});
+    else if (phases_.size() == 1) fused_sps_ ? force_pass(One{}, std::true_type{}) : force_pass(One{}, std::false_type{});
+    else fused_sps_ ? force_pass(Many{}, std::true_type{}) : force_pass(Many{}, std::false_type{});
   });
 
   // time-step bounds (MODEL.md §9)

@@ -67,7 +67,10 @@ void Simulation::init(bool fresh) {
   // Pass 1 (velocity gradient, concentration) is needed for SPS and for any sediment phase.
   bool any_sediment = false;
   for (const auto& ph : cfg_.phases) any_sediment |= ph.is_sediment();
-  need_gradient_ = cfg_.sps || any_sediment;
+  // With numerics.sps_stress = "lagged" (water only) the force pass sums the gradient instead and
+  // each evaluation uses the SPS stress of the one before it.
+  fused_sps_ = cfg_.sps && cfg_.sps_stress == SpsStress::Lagged && !any_sediment;
+  need_gradient_ = (cfg_.sps && !fused_sps_) || any_sediment;
   if (fresh)
     for (std::size_t i = 0; i < p_.size(); ++i) initial_fluid_ += p_.is_fluid(i);
   remove_escaped();
@@ -130,6 +133,7 @@ double Simulation::step() {
 #pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
   for (std::size_t i = 0; i < n; ++i) {
     p.pos0[i] = p.pos[i]; p.vel0[i] = p.vel[i]; p.rho0[i] = p.rho[i];
+    if (fused_sps_) p.sps_lagged[i] = p.sps[i];  // the lagged SPS stress: the last evaluation's
     if (p.kind[i] == Kind::Fluid) p.vel[i] = p.vel0[i] + p.acc[i] * (0.5 * dt);
   }
   // The half-step velocities get their viscous part too (with the start-of-step viscosities), so
@@ -152,8 +156,10 @@ double Simulation::step() {
   TimeStepBounds b1 = bounds_;
   const std::size_t n1 = p.size();
 #pragma omp parallel for schedule(static) if (n1 >= kParallelLoopMin)
-  for (std::size_t i = 0; i < n1; ++i)
+  for (std::size_t i = 0; i < n1; ++i) {
     if (p.kind[i] == Kind::Fluid) p.vel[i] = p.vel0[i] + p.acc[i] * dt;
+    if (fused_sps_) p.sps_lagged[i] = p.sps[i];
+  }
   // The laminar term taken implicitly over the whole step, at the half-step configuration, with
   // numerics.implicit_picard re-evaluations of the viscosities from the solved velocities.
   if (implicit) implicit_viscosity(dt, cfg_.implicit_picard);

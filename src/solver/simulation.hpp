@@ -144,7 +144,8 @@ class Simulation {
   DtLimit limit_ = DtLimit::Courant;
   std::size_t escaped_ = 0, initial_fluid_ = 0;
   bool serial_ = false;
-  bool need_gradient_ = false;
+  bool need_gradient_ = false;  // pass 1 runs (SPS of the current evaluation, or sediment)
+  bool fused_sps_ = false;      // the force pass sums the gradient for the lagged SPS stress
   TimeStepBounds bounds_;
   StepTimings timings_;
   std::vector<std::uint32_t> pair_count_;  // per particle, last force pass

@@ -88,6 +88,26 @@ with tempfile.TemporaryDirectory() as tmp:
           all(open(os.path.join(full_i, f), "rb").read() == open(os.path.join(part_i, f), "rb").read()
               for _, f in frames(full_i)))
 
+    # The lagged SPS stress (numerics.sps_stress = "lagged") is state carried from one evaluation
+    # to the next: on a water dam break with SPS, its restart is bitwise too.
+    water = ["--set", 'numerics.sps_stress="lagged"', "--set", "run.output_interval=0.02",
+             "--set", "run.series_interval=0.002", "--set", "run.checkpoint_interval=0.03", "-q"]
+    ko = os.path.join(SRC, "cases", "dambreak_koshizuka.toml")
+
+    def run_water(*args, end):
+        p = subprocess.run([SEDSPH, "run", ko, *water, "--set", f"run.end_time={end}", "--threads", "1", *args],
+                           capture_output=True, text=True, timeout=600)
+        return p.returncode, p.stdout + p.stderr
+    full_w, part_w = os.path.join(tmp, "full_w"), os.path.join(tmp, "part_w")
+    c1, o1 = run_water("--out", full_w, end=T)
+    c2, o2 = run_water("--out", part_w, end=HALF)
+    c3, o3 = run_water("--restart", part_w, end=T)
+    check("lagged SPS: runs and restart exit 0", c1 == c2 == c3 == 0, o1 + o2 + o3)
+    same_series_and_frames(full_w, part_w, "lagged SPS")
+    check("lagged SPS: restarted frames bit for bit equal",
+          all(open(os.path.join(full_w, f), "rb").read() == open(os.path.join(part_w, f), "rb").read()
+              for _, f in frames(full_w)))
+
     full2, part2 = os.path.join(tmp, "full2"), os.path.join(tmp, "part2")
     run("--out", full2, end=T, threads=2)
     run("--out", part2, end=HALF, threads=2)

@@ -90,6 +90,16 @@ TEST(CaseFile, OverrideIsValidatedLikeAnyKey) {
   EXPECT_NE(e.find("numerics.dx"), std::string::npos) << e;
 }
 
+TEST(CaseFile, LaggedSpsStressWithSedimentNamesLineAndKey) {
+  std::string t = kGood;
+  t.replace(t.find("dx = 0.01"), 9, "dx = 0.01\nsps = true\nsps_stress = \"lagged\"");
+  t.replace(t.find("rho0 = 1000.0"), 13, "rho0 = 1000.0\nrheology = \"hbp\"");
+  const std::string e = error_of(t);
+  EXPECT_NE(e.find("case.toml:10"), std::string::npos) << e;
+  EXPECT_NE(e.find("numerics.sps_stress"), std::string::npos) << e;
+  EXPECT_NE(e.find("water-only"), std::string::npos) << e;
+}
+
 TEST(CaseFile, AbsurdParticleCountRefusedBeforeAllocating) {
   const std::string e = error_of(kGood, {"numerics.dx=1e-6"});
   EXPECT_NE(e.find("particles"), std::string::npos) << e;

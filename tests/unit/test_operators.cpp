@@ -146,6 +146,42 @@ TEST(Operators, SerialEqualsOpenMP) {
   }
 }
 
+// numerics.sps_stress = "lagged": the force pass sums the velocity gradient itself and leaves
+// the SPS stress for the next evaluation. That stress must be the one the gradient pass gives for
+// the same state, and with it as input the forces must be those of the current-stress scheme.
+TEST(Operators, LaggedSpsStressIsTheGradientPassStressOfTheEvaluationBefore) {
+  for (const char* correction : {"", "\ngradient_correction = true"}) {
+    const std::string opts = std::string("sps = true\nartificial_viscosity = 0.1") + correction;
+    Simulation current(patch("", opts));
+    perturb(current, 4);
+    Simulation lagged(parse_case(to_toml(current.config()), "resolved.toml", {"numerics.sps_stress=\"lagged\""}));
+    lagged.particles() = current.particles();
+    lagged.rebuild_neighbours();
+    current.compute_rates(0.0);
+    lagged.compute_rates(0.0);  // its input stress: zero; its output: this state's stress
+    const Particles& a = current.particles();
+    Particles& b = lagged.particles();
+    double scale = 0;
+    for (const auto& t : a.sps) scale = std::max({scale, std::fabs(t.xx), std::fabs(t.xz), std::fabs(t.zz)});
+    ASSERT_GT(scale, 0.0);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_NEAR(b.sps[i].xx, a.sps[i].xx, 1e-12 * scale);
+      EXPECT_NEAR(b.sps[i].xz, a.sps[i].xz, 1e-12 * scale);
+      EXPECT_NEAR(b.sps[i].zz, a.sps[i].zz, 1e-12 * scale);
+      EXPECT_NEAR(b.shear_rate[i], a.shear_rate[i], 1e-12 * (1.0 + a.shear_rate[i]));
+    }
+    b.sps_lagged = a.sps;  // given this state's stress, the lagged scheme's forces are the current one's
+    lagged.compute_rates(0.0);
+    double acc_scale = 0;
+    for (const auto& f : a.acc) acc_scale = std::max(acc_scale, norm(f));
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_NEAR(b.acc[i][0], a.acc[i][0], 1e-12 * acc_scale);
+      EXPECT_NEAR(b.acc[i][1], a.acc[i][1], 1e-12 * acc_scale);
+    }
+    check_momentum(lagged);
+  }
+}
+
 TEST(Operators, ConcentrationIsZeroInWaterOneInSedimentBetweenAtInterface) {
   Simulation sim(patch(kSand));
   sim.compute_rates(0.0);
