@@ -26,6 +26,15 @@ class NeighbourList {
   // True while the list is exact for pos: same particles, each within skin/2 of its position
   // at the build (two particles then approach each other by at most the skin).
   bool valid(const std::vector<Vec>& pos) const;
+  // sort_order, apply, build in one: apply(order) must permute pos (and whatever goes with it)
+  // by the order; the cells binned for the order are then used for the lists (binned once).
+  // passive is read after apply.
+  template <class Apply>
+  void sort_and_build(const std::vector<Vec>& pos, Apply&& apply, bool parallel,
+                      const std::vector<std::uint8_t>* passive = nullptr) {
+    apply(grid_.build(pos));
+    build_lists(pos, parallel, passive);
+  }
 
   std::size_t size() const { return built_at_.size(); }
   double support() const { return support_; }
@@ -43,12 +52,19 @@ class NeighbourList {
   const Box& domain() const { return grid_.domain(); }
 
  private:
+  // The lists for positions sorted by the grid's last binning.
+  void build_lists(const std::vector<Vec>& pos, bool parallel, const std::vector<std::uint8_t>* passive);
+
   NeighbourGrid grid_;  // cells at least support + skin wide
   double support_ = 0, skin_ = 0;
   std::vector<std::uint32_t> offset_{0}, index_;
   std::uint32_t longest_ = 0;
   std::vector<std::uint32_t> stripe_start_{0, 0};
   std::vector<Vec> built_at_;
+  // build(): per-thread buffers of the sweep and where each chunk of cells landed in them
+  struct Chunk { int thread = 0; std::size_t begin = 0, end = 0; };
+  std::vector<std::vector<std::uint32_t>> buffer_;
+  std::vector<Chunk> chunk_;
 };
 
 }  // namespace sedsph

@@ -1,10 +1,17 @@
 #include "core/particles.hpp"
 
+#include <functional>
+
+#include "core/threads.hpp"
+
 namespace sedsph {
 
 namespace {
+// new v[i] = old v[perm[i]], through a scratch buffer per thread and element type (the field and
+// the scratch swap storage, so nothing is allocated once every size has been seen).
 template <class T>
-void permute_field(std::vector<T>& v, const std::vector<std::uint32_t>& perm, std::vector<T>& tmp) {
+void permute_field(std::vector<T>& v, const std::vector<std::uint32_t>& perm) {
+  thread_local std::vector<T> tmp;
   tmp.resize(v.size());
   for (std::size_t i = 0; i < perm.size(); ++i) tmp[i] = v[perm[i]];
   v.swap(tmp);
@@ -33,20 +40,13 @@ void Particles::push(const Vec& x, const Vec& u, double rho_, double m, Kind k, 
 }
 
 void Particles::permute(const std::vector<std::uint32_t>& perm) {
-  // One scratch buffer per element type, reused across fields.
-  std::vector<Vec> tv; std::vector<double> td; std::vector<Kind> tk;
-  std::vector<std::uint8_t> t8; std::vector<std::uint16_t> t16; std::vector<std::uint32_t> t32;
-  std::vector<SymTensor> ts;
-  for_each_state_field(*this, [&](auto& v) {
-    using T = typename std::decay_t<decltype(v)>::value_type;
-    if constexpr (std::is_same_v<T, Vec>) permute_field(v, perm, tv);
-    else if constexpr (std::is_same_v<T, double>) permute_field(v, perm, td);
-    else if constexpr (std::is_same_v<T, Kind>) permute_field(v, perm, tk);
-    else if constexpr (std::is_same_v<T, std::uint8_t>) permute_field(v, perm, t8);
-    else if constexpr (std::is_same_v<T, std::uint16_t>) permute_field(v, perm, t16);
-    else if constexpr (std::is_same_v<T, SymTensor>) permute_field(v, perm, ts);
-    else permute_field(v, perm, t32);
-  });
+  // The fields are independent: in parallel, one field per task (a loop per field would fork the
+  // threads 18 times for a few microseconds of work each).
+  std::vector<std::function<void()>> jobs;
+  for_each_state_field(*this, [&](auto& v) { jobs.emplace_back([&v, &perm] { permute_field(v, perm); }); });
+  const int njobs = static_cast<int>(jobs.size());
+#pragma omp parallel for schedule(dynamic, 1) if (perm.size() >= kParallelLoopMin)
+  for (int k = 0; k < njobs; ++k) jobs[k]();
 }
 
 std::size_t Particles::remove_if_flagged(const std::vector<std::uint8_t>& flag) {

@@ -82,10 +82,12 @@ void Simulation::init(bool fresh) {
 void Simulation::update_neighbours(bool force) {
   const auto t0 = std::chrono::steady_clock::now();
   if (force || neighbours_stale_ || !neighbours_.valid(p_.pos)) {
-    p_.permute(neighbours_.sort_order(p_.pos));  // neighbours close in memory
-    wall_flag_.resize(p_.size());
-    for (std::size_t i = 0; i < p_.size(); ++i) wall_flag_[i] = p_.kind[i] == Kind::Boundary;
-    neighbours_.build(p_.pos, !serial_, &wall_flag_);
+    auto sort = [&](const std::vector<std::uint32_t>& order) {
+      p_.permute(order);  // neighbours close in memory
+      wall_flag_.resize(p_.size());
+      for (std::size_t i = 0; i < p_.size(); ++i) wall_flag_[i] = p_.kind[i] == Kind::Boundary;
+    };
+    neighbours_.sort_and_build(p_.pos, sort, !serial_, &wall_flag_);
     neighbours_stale_ = false;
     ++timings_.list_builds;
   }
