@@ -75,6 +75,8 @@ void NeighbourList::build_lists(const std::vector<Vec>& pos, bool parallel, cons
     const int t = omp_get_thread_num();
     std::vector<std::uint32_t>& buf = buffer_[t];
     std::size_t used = 0;
+    // sized for this thread's share of the previous build's lists; grown by a quarter when short
+    const std::size_t share = index_.size() / static_cast<std::size_t>(nthreads) + 1024;
 #pragma omp for schedule(dynamic, 1)
     for (int k = 0; k < nchunk; ++k) {
       const std::size_t begin = used;
@@ -85,7 +87,8 @@ void NeighbourList::build_lists(const std::vector<Vec>& pos, bool parallel, cons
         std::size_t candidates = 0;
         for (int r = 0; r < nr; ++r) candidates += start[cells[r] + 1] - start[cells[r]];
         for (std::uint32_t i = start[c]; i < start[c + 1]; ++i) {
-          if (buf.size() < used + candidates) buf.resize(std::max(2 * buf.size(), used + candidates));
+          if (buf.size() < used + candidates)
+            buf.resize(std::max({used + candidates, share, buf.size() + buf.size() / 4}));
           std::uint32_t* out = buf.data() + used;
           std::size_t m = 0;
           const Vec xi = pos[i];

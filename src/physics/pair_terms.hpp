@@ -1,6 +1,7 @@
 // Pair terms of the momentum and continuity equations, each a pure function of one pair
 // (STYLE.md §2). r_ij = r_i - r_j, u_ij = u_i - u_j, F = (dW/dr)/r so grad_i W_ij = F r_ij.
 #pragma once
+#include <algorithm>
 #include <cmath>
 
 #include "core/vec.hpp"
@@ -34,10 +35,10 @@ inline double laminar_factor(double mj, double nu_ij, double rhoi, double rhoj, 
 
 // Monaghan (1992) artificial viscosity: -m_j Pi_ij grad W, Pi_ij = -alpha c_ij mu_ij / rho_ij,
 // mu_ij = h u_ij.r_ij/(r^2 + eta^2), for approaching pairs only; scalar factor of r_ij.
+// Branch-free (min instead of a test): about half the pairs approach, unpredictably.
 inline double artificial_factor(double mj, double alpha, double h, double cij, double rho_ij, double ur, double F,
                                 double inv_r2e) {
-  if (ur >= 0) return 0.0;
-  const double mu = h * ur * inv_r2e;
+  const double mu = h * std::min(ur, 0.0) * inv_r2e;
   return mj * alpha * cij * mu / rho_ij * F;  // -m_j * (-alpha c mu / rho) * F
 }
 

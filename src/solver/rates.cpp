@@ -258,9 +258,11 @@ struct ForcePass {
     else if constexpr (Mix == PhaseMix::OneHBP) nu_ij = sediment_pair_viscosity(out, i, j);
     else nu_ij = pair_viscosity(phases, out, i, j);
     if (!implicit_viscosity) {
-      const double lam = pair::laminar_factor(1.0, nu_ij, rhoi, rhoj, r2, F, inv_r2e);
-      ai.a += uij * (mj * lam);
-      aj.a -= uij * (mi * lam);  // u_ji = -u_ij
+      if (nu_ij > 0) {  // (an inviscid phase, nu = 0, skips the term)
+        const double lam = pair::laminar_factor(1.0, nu_ij, rhoi, rhoj, r2, F, inv_r2e);
+        ai.a += uij * (mj * lam);
+        aj.a -= uij * (mi * lam);  // u_ji = -u_ij
+      }
     } else {
       store_viscous(i, j, r2, F, inv_r2e, 1.0, ai);
       store_viscous(j, i, r2, F, inv_r2e, 1.0, aj);

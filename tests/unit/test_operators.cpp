@@ -125,6 +125,27 @@ TEST(Operators, WaterPairForcesConserveMomentum) {
   check_momentum(sim);
 }
 
+// An inviscid phase (nu = 0) skips the laminar term: the forces are those of nu -> 0 and still
+// conserve momentum (a regression: the skipped term once fell through to the implicit solve's
+// storage and crashed).
+TEST(Operators, InviscidWaterSkipsLaminarTermAndConservesMomentum) {
+  Config cfg = patch("", "artificial_viscosity = 0.1");
+  cfg.phases[0].nu = 0.0;
+  Simulation sim(cfg);
+  perturb(sim, 5);
+  check_momentum(sim);
+  Config tiny = cfg;
+  tiny.phases[0].nu = 1e-300;  // the laminar term computed, and negligible
+  Simulation ref(tiny);
+  ref.particles() = sim.particles();
+  ref.rebuild_neighbours();
+  ref.compute_rates(0.0);
+  for (std::size_t i = 0; i < sim.particles().size(); ++i) {
+    EXPECT_NEAR(sim.particles().acc[i][0], ref.particles().acc[i][0], 1e-12 * (1.0 + std::fabs(ref.particles().acc[i][0])));
+    EXPECT_NEAR(sim.particles().acc[i][1], ref.particles().acc[i][1], 1e-12 * (1.0 + std::fabs(ref.particles().acc[i][1])));
+  }
+}
+
 TEST(Operators, WaterSedimentPairForcesConserveMomentum) {
   // pressure with R_ij, harmonic-mean HBP viscosity, Owen mixture viscosity at the interface
   Simulation sim(patch(kSand, "sps = true"));
