@@ -89,7 +89,6 @@ VelocityGradient velocity_gradient(const Config& cfg, const Particles& p, const 
 
 struct GradientPass {
   VelocityGradient vg;
-  const std::vector<PhaseData>& phases;
   const SPSModel& sps;
   bool use_sps;
   Particles& out;
@@ -110,7 +109,7 @@ struct GradientPass {
   void end(std::size_t i, Acc& a) const {
     const Particles& p = vg.p;
     if (neighbours) neighbours[i] = a.count;
-    const PhaseData& ph = phases[p.phase[i]];
+    const PhaseData& ph = vg.phases[p.phase[i]];
     const Tensor2 G = vg.gradient(a);
     out.conc[i] = a.wsum > 0 ? a.wsed / a.wsum : (ph.sediment ? 1.0 : 0.0);  // P-21
     const double shear = rheology::shear_rate(G);
@@ -395,10 +394,9 @@ struct ForcePass {
 void Simulation::update_rheology(std::uint32_t* neighbours) {
   Particles& p = p_;
   const std::size_t n = p.size();
-  const auto& phases = phases_;
   if (need_gradient_) {
     with_kernel(cfg_.kernel, cfg_.h(), [&](const auto& kernel) {
-      GradientPass g{velocity_gradient(cfg_, p, phases_), phases, sps_, cfg_.sps, p, neighbours};
+      GradientPass g{velocity_gradient(cfg_, p, phases_), sps_, cfg_.sps, p, neighbours};
       if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, g);
       else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, g);
     });

@@ -27,7 +27,7 @@ CASE = os.path.join(SRC, "cases", "granular_collapse.toml")
 # 7 times longer explicit step than the case's stiff plug, which keeps this test short.
 COARSE = ["--set", "numerics.dx=0.004", "--set", "run.output_interval=0.02", "--set", "run.series_interval=0.002",
           "--set", "run.checkpoint_interval=0.03", "--set", "run.stop_kinetic_fraction=0",
-          "--set", "phase.0.m=1.5", "--set", "phase.0.eta_max=1000", "-q"]
+          "--set", "phase.0.m=1.5", "--set", "phase.0.eta_max=1000", "--set", 'numerics.viscous_update="explicit"', "-q"]
 results = []
 
 
@@ -77,7 +77,8 @@ with tempfile.TemporaryDirectory() as tmp:
     ck = sorted(os.listdir(os.path.join(part, "checkpoints")))
     check("the last two checkpoints are kept", len(ck) == 2, str(ck))
 
-    # The implicit viscous update keeps no state between steps: its restart is bitwise too.
+    # The implicit viscous update (the case's own) keeps no state between steps: its restart is
+    # bitwise too (a later --set overrides an earlier one).
     imp = ["--set", 'numerics.viscous_update="implicit"']
     full_i, part_i = os.path.join(tmp, "full_i"), os.path.join(tmp, "part_i")
     run("--out", full_i, *imp, end=T)
