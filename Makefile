@@ -67,7 +67,10 @@ check-tsan: deps-sanitizers
 	export OMP_NUM_THREADS=2 OMP_TOOL_LIBRARIES=/usr/lib/llvm-14/lib/libarcher.so TSAN_OPTIONS='halt_on_error=1 ignore_noninstrumented_modules=1'; \
 	  build-tsan/tests/unit_tests --gtest_filter='Operators.*:NeighbourGrid.*:NeighbourList.*' && \
 	  build-tsan/sedsph run cases/granular_collapse.toml --out build-tsan/run --force -q \
-	    --set numerics.dx=0.004 --set run.end_time=0.01 --threads 2
+	    --set numerics.dx=0.004 --set run.end_time=0.01 --threads 2 && \
+	  build-tsan/sedsph run cases/dambreak_koshizuka.toml --out build-tsan/run_ko --force -q --threads 2 \
+	    --set numerics.dx=0.00365 --set 'fluid.0.min=[0.001825,0.001825]' --set 'fluid.0.max=[0.147825,0.293825]' \
+	    --set run.end_time=0.002 --set 'numerics.sps_stress="lagged"'
 	@# the canary: the same set-up must report a deliberate race
 	clang++ -fsanitize=thread -fopenmp=libomp -g tests/sanitizers/tsan_canary.cpp -o build-tsan/tsan_canary \
 	  -L/usr/lib/llvm-14/lib -Wl,-rpath,/usr/lib/llvm-14/lib
