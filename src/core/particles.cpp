@@ -41,8 +41,11 @@ void Particles::push(const Vec& x, const Vec& u, double rho_, double m, Kind k, 
 
 void Particles::permute(const std::vector<std::uint32_t>& perm) {
   // The fields are independent: in parallel, one field per task (a loop per field would fork the
-  // threads 18 times for a few microseconds of work each).
-  std::vector<std::function<void()>> jobs;
+  // threads 18 times for a few microseconds of work each). The task list keeps its storage.
+  // (The worker threads reach it through this reference: by name they would see their own copy.)
+  thread_local std::vector<std::function<void()>> task_storage;
+  std::vector<std::function<void()>>& jobs = task_storage;
+  jobs.clear();
   for_each_state_field(*this, [&](auto& v) { jobs.emplace_back([&v, &perm] { permute_field(v, perm); }); });
   const int njobs = static_cast<int>(jobs.size());
 #pragma omp parallel for schedule(dynamic, 1) if (perm.size() >= kParallelLoopMin)

@@ -31,10 +31,11 @@ struct VelocityGradient {
   double dx;
 
   // A pair of fluid particles, both sides' sums from the pair's shared terms: for j the same
-  // u_j - u_i and r_ij (both signs flip), with V_i.
+  // u_j - u_i and r_ij (both signs flip), with V_i. Counts, concentration sums: unless the
+  // caller needs only G and M (the force pass's lagged SPS stress, water only).
+  template <bool GradientOnly = false>
   [[gnu::always_inline]] void fluid_pair(std::size_t i, const Neighbour& nb, GradientSums& ai, GradientSums& aj) const {
     const std::size_t j = nb.j;
-    ++ai.count; ++aj.count;
     const Vec& rij = nb.rij;
     const double F = nb.F;
     const double Vi = p.mass[i] / p.rho[i], Vj = p.mass[j] / p.rho[j];
@@ -44,6 +45,8 @@ struct VelocityGradient {
       const Tensor2 m = moment_term(rij, F);
       add(ai.M, m, Vj); add(aj.M, m, Vi);
     }
+    if constexpr (GradientOnly) return;
+    ++ai.count; ++aj.count;
     const double W = nb.W;  // the concentration C counts fluid neighbours only
     ai.wsum += W; aj.wsum += W;
     if (phases[p.phase[j]].sediment) ai.wsed += W;
@@ -230,7 +233,7 @@ struct ForcePass {
     const Vec& rij = nb.rij;
     const double r2 = nb.r2, F = nb.F;
     ++ai.pairs; ++aj.pairs;
-    if constexpr (FusedSps) vg.fluid_pair(i, nb, ai.grad, aj.grad);
+    if constexpr (FusedSps) vg.fluid_pair<true>(i, nb, ai.grad, aj.grad);
     const double mi = p.mass[i], mj = p.mass[j];
     const double inv_r2e = 1.0 / (r2 + eta2);
     const Vec uij = p.vel[i] - p.vel[j];
