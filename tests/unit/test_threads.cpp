@@ -3,6 +3,9 @@
 
 #include <cstdlib>
 
+#include <omp.h>
+
+#include "core/particles.hpp"
 #include "core/threads.hpp"
 
 using namespace sedsph;
@@ -28,3 +31,32 @@ TEST(Threads, ExplicitRequestWins) {
 }
 
 TEST(Threads, DefaultIsAtLeastOne) { EXPECT_GE(choose_threads(0).threads, 1); }
+
+// The particle permutation runs one field per task on the threads above kParallelLoopMin
+// particles: on 2 threads it must give every field the same order as the permutation says.
+TEST(Threads, ParallelPermutationOfEveryField) {
+  const std::size_t n = 2 * sedsph::kParallelLoopMin + 7;
+  sedsph::Particles p;
+  for (std::size_t i = 0; i < n; ++i)
+    p.push(sedsph::Vec{{double(i), -double(i)}}, sedsph::Vec{{0.5 * i, 1.0}}, 1000.0 + i, 1.0 + i,
+           i % 3 ? sedsph::Kind::Fluid : sedsph::Kind::Boundary, static_cast<std::uint8_t>(i % 5));
+  for (std::size_t i = 0; i < n; ++i) p.sps_lagged[i] = {double(i), 2.0 * i, 3.0 * i};
+  std::vector<std::uint32_t> perm(n);
+  for (std::size_t i = 0; i < n; ++i) perm[i] = static_cast<std::uint32_t>((i * 7919) % n);  // n is not a multiple of 7919
+  const sedsph::Particles before = p;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(2);
+  p.permute(perm);
+  omp_set_num_threads(threads);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t k = perm[i];
+    ASSERT_EQ(p.id[i], before.id[k]);
+    ASSERT_EQ(p.pos[i][0], before.pos[k][0]);
+    ASSERT_EQ(p.vel[i][0], before.vel[k][0]);
+    ASSERT_EQ(p.rho[i], before.rho[k]);
+    ASSERT_EQ(p.mass[i], before.mass[k]);
+    ASSERT_EQ(p.kind[i], before.kind[k]);
+    ASSERT_EQ(p.phase[i], before.phase[k]);
+    ASSERT_EQ(p.sps_lagged[i].xz, before.sps_lagged[k].xz);
+  }
+}
