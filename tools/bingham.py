@@ -4,11 +4,16 @@ the exact plane-Poiseuille solution of a Bingham fluid, driven by a body force F
 at z = 0 and H:
   sheared layers |z - H/2| > y0:  u = (rho F / (2 mu)) [ (H/2)^2 - (z - H/2)^2 ] - (tau_y/mu) (H/2 - |z - H/2|)
   plug |z - H/2| <= y0:           u = rho F (H/2 - y0)^2 / (2 mu),   y0 = tau_y / (rho F).
-Prints the L-infinity error over the particles divided by the peak (plug) speed, and the plug
-speed; reads the parameters from the run's resolved config.toml.
+Prints and writes to RUN_DIR/analysis/bingham.csv: the L-infinity error over the particles
+divided by the peak (plug) speed; the plug speed; the plug half-width, measured on the particles
+as the half-width of the band moving within 1 % of the peak of the centre speed, against the same
+measure of the exact profile, y0 + sqrt(2 mu 0.01 u_p/(rho F)); and how steady the run is (the
+plug speed's change over the last output interval, relative to the peak). Reads the parameters
+from the run's resolved config.toml.
 
 usage: tools/bingham.py RUN_DIR
 """
+import csv
 import os
 import sys
 import tomllib
@@ -17,6 +22,8 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from sedsph_io import frame_list, read_frame  # noqa: E402
+
+BAND = 0.01  # the plug: the particles within this fraction of the peak of the centre speed
 
 
 def exact(z, H, rho, F, mu, tau_y):
@@ -27,28 +34,68 @@ def exact(z, H, rho, F, mu, tau_y):
     return np.where(d > y0, sheared, plug), plug
 
 
-def main(run_dir):
+def plug_half_width(d, u, u_centre, peak):
+    """Distance from the centre line at which the profile first drops BAND*peak below the centre
+    speed, interpolated linearly between the particles (d sorted from the centre outwards)."""
+    order = np.argsort(d)
+    d, u = d[order], u[order]
+    below = np.nonzero(u < u_centre - BAND * peak)[0]
+    if len(below) == 0:
+        return float(d[-1])
+    k = below[0]
+    if k == 0:
+        return 0.0
+    level = u_centre - BAND * peak
+    return float(d[k - 1] + (d[k] - d[k - 1]) * (u[k - 1] - level) / (u[k - 1] - u[k]))
+
+
+def centre_speed(fr, zmin, H):
+    fluid = fr["phase"].ravel() >= 0
+    z = fr["points"][fluid, 1] - zmin
+    return float(np.mean(fr["velocity"][fluid, 0][np.abs(z - H / 2) < 0.1 * H]))
+
+
+def analyse(run_dir):
     with open(os.path.join(run_dir, "config.toml"), "rb") as f:
         cfg = tomllib.load(f)
     ph = cfg["phase"][0]
     rho, mu, tau_y = ph["rho0"], ph["mu0"], ph["yield_stress"]
     F = cfg["physics"]["body_force"][0]
     zs = [w["points"][0][1] for w in cfg["wall"]]
-    H = max(zs) - min(zs)
-    t, path = frame_list(run_dir)[-1]
+    H, zmin = max(zs) - min(zs), min(zs)
+    frames = frame_list(run_dir)
+    t, path = frames[-1]
     fr = read_frame(path)
     fluid = fr["phase"].ravel() >= 0  # boundary particles have phase -1
-    z = fr["points"][fluid, 1] - min(zs)
+    z = fr["points"][fluid, 1] - zmin
     u = fr["velocity"][fluid, 0]
     ue, peak = exact(z, H, rho, F, mu, tau_y)
     err = np.max(np.abs(u - ue)) / peak
-    centre = np.abs(z - H / 2) < 0.1 * H
+    u_c = centre_speed(fr, zmin, H)
+    d = np.abs(z - H / 2)
+    y0 = tau_y / (rho * F)
+    width = plug_half_width(d, u, u_c, peak)
+    width_exact = y0 + np.sqrt(2 * mu * BAND * peak / (rho * F))
+    drift = abs(u_c - centre_speed(read_frame(frames[-2][1]), zmin, H)) / peak if len(frames) > 1 else float("nan")
+    rows = [("time", t, "s"), ("linf_error_over_peak", err, "-"), ("plug_speed", u_c, "m/s"),
+            ("plug_speed_exact", peak, "m/s"), ("plug_half_width", width, "m"),
+            ("plug_half_width_exact", width_exact, "m"), ("yield_half_width_y0", y0, "m"), ("dx", cfg["numerics"]["dx"], "m"),
+            ("plug_speed_change_last_interval_over_peak", drift, "-")]
+    os.makedirs(os.path.join(run_dir, "analysis"), exist_ok=True)
+    tmp = os.path.join(run_dir, "analysis", "bingham.csv.tmp")
+    with open(tmp, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["quantity", "value", "unit"])
+        w.writerows(rows)
+    os.replace(tmp, os.path.join(run_dir, "analysis", "bingham.csv"))
     print(f"bingham channel {run_dir} at t = {t:.3f} s: L-inf error / peak = {100 * err:.2f} %, "
-          f"plug speed {100 * np.mean(u[centre]):.3f} cm/s (exact {100 * peak:.3f} cm/s)")
-    return err
+          f"plug speed {100 * u_c:.3f} cm/s (exact {100 * peak:.3f} cm/s), plug half-width "
+          f"{1e3 * width:.4f} mm (exact profile {1e3 * width_exact:.4f} mm; y0 = {1e3 * y0:.4f} mm), "
+          f"plug speed change over the last interval {100 * drift:.3f} % of the peak")
+    return dict((k, v) for k, v, _ in rows)
 
 
 if __name__ == "__main__":
     if len(sys.argv) != 2:
         sys.exit(__doc__)
-    main(sys.argv[1])
+    analyse(sys.argv[1])

@@ -286,6 +286,14 @@ Config build_config(const toml::table& top, const std::string& file) {
     cfg.implicit_tolerance = r.number("implicit_tolerance", 1e-6, 1e-14, 1e-2);
     cfg.implicit_picard = static_cast<int>(r.integer("implicit_picard", 1, 0, 20));
     cfg.implicit_viscous_factor = r.number("implicit_viscous_factor", 8.0, 0.0, 1e6);
+    cfg.yield_term = r.choice<YieldTerm>("yield_term", YieldTerm::PairViscosity,
+                                         {{"pair_viscosity", YieldTerm::PairViscosity},
+                                          {"stress_divergence", YieldTerm::StressDivergence}});
+    // The implicit update solves the laminar term only: a yield stress outside it would keep its
+    // explicit stability bound while the implicit step lifts that bound.
+    if (cfg.yield_term == YieldTerm::StressDivergence && cfg.viscous_update == ViscousUpdate::Implicit)
+      r.fail(r.node("yield_term"), "yield_term",
+             "\"stress_divergence\" needs numerics.viscous_update = \"explicit\" (the implicit update solves the laminar term only)");
     r.finish();
   }
   {  // [boundary]
@@ -484,7 +492,8 @@ std::string to_toml(const Config& c) {
                                     {"viscous_update", c.viscous_update == ViscousUpdate::Implicit ? "implicit" : "explicit"},
                                     {"implicit_tolerance", c.implicit_tolerance},
                                     {"implicit_picard", c.implicit_picard},
-                                    {"implicit_viscous_factor", c.implicit_viscous_factor}});
+                                    {"implicit_viscous_factor", c.implicit_viscous_factor},
+                                    {"yield_term", c.yield_term == YieldTerm::StressDivergence ? "stress_divergence" : "pair_viscosity"}});
   const char* method = c.boundary == BoundaryMethod::Repulsive ? "repulsive"
                        : c.boundary == BoundaryMethod::Dynamic ? "dynamic" : "extrapolated";
   toml::table b{{"method", method},

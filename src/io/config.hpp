@@ -22,6 +22,11 @@ enum class YieldPressure { Total, MinusBackground };
 // SPS stress in the momentum equation: from this evaluation's velocity gradient (a gradient pass
 // before the force pass), or from the previous evaluation's (summed in the force pass itself).
 enum class SpsStress { Current, Lagged };
+// How the HBP yield part tau_y (1 - exp(-m|g|)) of the sediment's stress enters the momentum
+// equation: inside the pair viscosity of the laminar term (the paper: harmonic mean, P-19), or as
+// the divergence of each particle's yield stress, m_j (tau_i/rho_i^2 + tau_j/rho_j^2) . grad W,
+// the power-law part staying in the laminar term (docs/VALIDATION.md, the Bingham channel).
+enum class YieldTerm { PairViscosity, StressDivergence };
 
 struct PhaseConfig {
   std::string name;
@@ -86,6 +91,7 @@ struct Config {
   PressureForm pressure_gradient = PressureForm::Symmetric;  // case default: Grenier at a density jump
   bool sps = false;
   SpsStress sps_stress = SpsStress::Current;
+  YieldTerm yield_term = YieldTerm::PairViscosity;
   double artificial_alpha = 0;  // Monaghan artificial viscosity; 0 -> off
   DensityDiffusion diffusion = DensityDiffusion::None;
   double diffusion_delta = 0.1;

@@ -32,6 +32,13 @@ inline double hbp_viscosity(double shear, double tau_y, const HBPParams& p) {
   return std::min(power + yield, p.eta_max);
 }
 
+// The power-law part mu0 |g|^(n-1) of the HBP viscosity alone (the same floor and cap), for the
+// laminar term when the yield part enters as a stress divergence (numerics.yield_term).
+inline double hbp_power_viscosity(double shear, const HBPParams& p) {
+  const double g = std::max(shear, p.shear_rate_min);
+  return std::min(p.n == 1.0 ? p.mu0 : p.mu0 * std::pow(g, p.n - 1.0), p.eta_max);
+}
+
 // Harmonic mean of two viscosities (P-19): 2 a b / (a + b); dominated by the smaller one.
 inline double harmonic_mean(double a, double b) {
   const double s = a + b;

@@ -96,6 +96,7 @@ struct GradientPass {
   bool use_sps;
   Particles& out;
   std::uint32_t* neighbours;  // if set: the number of neighbours of each i (sizes the implicit solve's rows)
+  double* eta_yield;          // numerics.yield_term = "stress_divergence": each i's yield part of eta (else null)
 
   using Acc = GradientSums;
   bool wants(std::size_t i) const { return vg.p.kind[i] == Kind::Fluid; }
@@ -122,9 +123,23 @@ struct GradientPass {
       const double p_eff = ph.yield_total ? out.press[i] : out.press[i] - p.p_background[i];
       const double ty = rheology::mohr_coulomb(p_eff, ph.sin_phi, ph.cos_phi, ph.cohesion) + ph.tau_y;
       out.tau_y[i] = ty;
-      out.eta[i] = rheology::hbp_viscosity(shear, ty, ph.hbp);
-      out.sps[i] = {};
+      const double eta = rheology::hbp_viscosity(shear, ty, ph.hbp);
+      if (eta_yield) {
+        // The yield part as the particle's stress tau = eta_y gdot_ab (P-13; over rho, as the
+        // SPS stress, whose slot a sediment particle does not use); the laminar term keeps the
+        // power-law part.
+        const double eta_p = rheology::hbp_power_viscosity(shear, ph.hbp);
+        const double eta_y = std::max(0.0, eta - eta_p);
+        const double s = eta_y / p.rho[i];
+        out.eta[i] = eta_p;
+        eta_yield[i] = eta_y;
+        out.sps[i] = {2.0 * G.xx * s, (G.xz + G.zx) * s, 2.0 * G.zz * s};
+      } else {
+        out.eta[i] = eta;
+        out.sps[i] = {};
+      }
     } else {
+      if (eta_yield) eta_yield[i] = 0;
       out.tau_y[i] = 0;
       out.eta[i] = ph.nu * p.rho[i];
       out.sps[i] = use_sps ? sps.stress_over_rho(G) : SymTensor{};
@@ -193,6 +208,7 @@ struct ForcePass {
   const std::vector<SymTensor>& sps_in;  // the SPS stress / rho of the momentum equation
   const VelocityGradient& vg;            // FusedSps: the gradient sums
   const SPSModel& sps_model;
+  bool yield_divergence;  // sediment-sediment pairs carry the particles' yield stresses in sps_in
 
   struct Empty {};
   struct Acc {
@@ -275,7 +291,9 @@ struct ForcePass {
       fr += pair::artificial_factor(1.0, cfg.artificial_alpha, h, cij, 0.5 * (rhoi + rhoj), ur, F, inv_r2e);
     }
     Vec f = rij * fr;
-    if (cfg.sps && !pi.sediment && !pj.sediment) {  // SPS stress (P-8)
+    // the particles' stresses: SPS between water particles (P-8), the yield stress between
+    // sediment particles (numerics.yield_term = "stress_divergence")
+    if ((cfg.sps && !pi.sediment && !pj.sediment) || (yield_divergence && pi.sediment && pj.sediment)) {
       const SymTensor& ti = sps_in[i];
       const SymTensor& tj = sps_in[j];
       const double ri = in.inv_rho[i], rj = in.inv_rho[j];
@@ -360,6 +378,9 @@ struct ForcePass {
     }
     if (p.no_slip[j]) {
       if (!implicit_viscosity) a.a += (p.vel[i] - uj) * pair::laminar_factor(p.mass[j], nu_i, p.rho[i], p.rho[j], r2, F, inv_r2e);
+      // a no-slip wall carries the fluid's own yield stress (a mirror, as it carries its density):
+      // m_j (tau_i/rho_i^2 + tau_i/rho_i^2) . grad W
+      if (yield_divergence && phases[p.phase[i]].sediment) a.a += sps_in[i].dot(rij) * (2.0 * p.mass[j] * in.inv_rho[i] * F);
       a.nu = std::max(a.nu, nu_i);
     }
   }
@@ -399,7 +420,8 @@ void Simulation::update_rheology(std::uint32_t* neighbours) {
   const std::size_t n = p.size();
   if (need_gradient_) {
     with_kernel(cfg_.kernel, cfg_.h(), [&](const auto& kernel) {
-      GradientPass g{velocity_gradient(cfg_, p, phases_), sps_, cfg_.sps, p, neighbours};
+      GradientPass g{velocity_gradient(cfg_, p, phases_), sps_, cfg_.sps, p, neighbours,
+                     eta_yield_.empty() ? nullptr : eta_yield_.data()};
       if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, g);
       else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, g);
     });
@@ -436,6 +458,7 @@ void Simulation::compute_rates(double /*t*/) {
   pair_count_.assign(n, 0);
   const bool implicit = cfg_.viscous_update == ViscousUpdate::Implicit;
   if (implicit) neighbour_count_.assign(n, 0);
+  if (cfg_.yield_term == YieldTerm::StressDivergence) eta_yield_.assign(n, 0.0);
   update_rheology(implicit && need_gradient_ ? neighbour_count_.data() : nullptr);
   const double h = cfg_.h(), eta2 = 0.01 * h * h;
   with_kernel(cfg_.kernel, h, [&](const auto& kernel) {
@@ -464,7 +487,7 @@ void Simulation::compute_rates(double /*t*/) {
       ForcePass<decltype(mix)::value, decltype(fused)::value> f{p, phases_, cfg_, wall_, eos_, pair_in_, p, sigma_, nu_max_, pair_count_, h, eta2,
                                           cfg_.diffusion_delta * h * c0_, cfg_.boundary == BoundaryMethod::Dynamic,
                                           extrapolated, implicit, implicit ? &csr_ : nullptr,
-                                          fused_sps_ ? p.sps_lagged : p.sps, vg, sps_};
+                                          fused_sps_ ? p.sps_lagged : p.sps, vg, sps_, !eta_yield_.empty()};
       if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, f);
       else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, f);
     };
@@ -484,6 +507,8 @@ void Simulation::compute_rates(double /*t*/) {
     cmax = std::max(cmax, eos_[p.phase[i]].sound_speed(p.rho[i]));
     smax = std::max(smax, sigma_[i]);
     numax = std::max(numax, nu_max_[i]);
+    // the yield stress outside the laminar term is explicit: its viscosity bounds the step too
+    if (!eta_yield_.empty()) numax = std::max(numax, (p.eta[i] + eta_yield_[i]) * pair_in_.inv_rho[i]);
   }
   bounds_.force = fmax > 0 ? std::sqrt(h / fmax) : HUGE_VAL;
   bounds_.courant = h / (cmax + h * smax);

@@ -100,6 +100,19 @@ TEST(CaseFile, LaggedSpsStressWithSedimentNamesLineAndKey) {
   EXPECT_NE(e.find("water-only"), std::string::npos) << e;
 }
 
+// The implicit update solves the laminar term only; a yield stress outside it would lose its
+// explicit stability bound.
+TEST(CaseFile, YieldStressDivergenceWithImplicitUpdateNamesLineAndKey) {
+  std::string t = kGood;
+  t.replace(t.find("dx = 0.01"), 9, "dx = 0.01\nviscous_update = \"implicit\"\nyield_term = \"stress_divergence\"");
+  const std::string e = error_of(t);
+  EXPECT_NE(e.find("case.toml:10"), std::string::npos) << e;
+  EXPECT_NE(e.find("numerics.yield_term"), std::string::npos) << e;
+  EXPECT_NE(e.find("explicit"), std::string::npos) << e;
+  t.replace(t.find("\"implicit\""), 10, "\"explicit\"");
+  EXPECT_EQ(parse_case(t, "case.toml").yield_term, YieldTerm::StressDivergence);
+}
+
 TEST(CaseFile, AbsurdParticleCountRefusedBeforeAllocating) {
   const std::string e = error_of(kGood, {"numerics.dx=1e-6"});
   EXPECT_NE(e.find("particles"), std::string::npos) << e;

@@ -153,6 +153,44 @@ TEST(Operators, WaterSedimentPairForcesConserveMomentum) {
   check_momentum(sim);
 }
 
+// numerics.yield_term = "stress_divergence": on a simple shear u = (a z, 0) (exact gradient with
+// the renormalisation) every interior sediment particle carries the HBP yield stress
+// tau_xz = tau_y (1 - exp(-m a)) and the laminar term's viscosity is the power-law part mu0; the
+// pair forces still conserve momentum on a disordered patch.
+TEST(Operators, YieldStressDivergenceCarriesTheYieldStressAndConservesMomentum) {
+  const std::string bingham = R"(
+[[phase]]
+name = "sand"
+rheology = "hbp"
+rho0 = 1900.0
+mu0 = 0.5
+n = 1.0
+m = 2.0
+yield_stress = 20.0
+friction_angle = 0.0
+)";
+  Config cfg = patch(bingham, "gradient_correction = true\nyield_term = \"stress_divergence\"");
+  Simulation sim(cfg);
+  Particles& p = sim.particles();
+  const double a = 0.7;
+  for (std::size_t i = 0; i < p.size(); ++i) p.vel[i] = Vec{{a * p.pos[i][1], 0.0}};
+  sim.compute_rates(0.0);
+  const double tau = 20.0 * (1.0 - std::exp(-2.0 * a));
+  int checked = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec& x = p.pos[i];
+    const double margin = 2.0 * cfg.support();
+    if (p.phase[i] != 1 || x[0] < 0.5 + margin || x[0] > 1.0 - margin || x[1] < margin || x[1] > 1.0 - margin) continue;
+    EXPECT_NEAR(p.sps[i].xz * p.rho[i], tau, 1e-9 * tau);
+    EXPECT_NEAR(p.sps[i].xx, 0.0, 1e-9 * tau);
+    EXPECT_DOUBLE_EQ(p.eta[i], 0.5);
+    ++checked;
+  }
+  EXPECT_GT(checked, 50);
+  perturb(sim, 4);
+  check_momentum(sim);
+}
+
 TEST(Operators, SerialEqualsOpenMP) {
   Simulation a(patch(kSand, "sps = true\ndensity_diffusion = \"molteni\"\nxsph = 0.5"));
   perturb(a, 3);

@@ -1,0 +1,42 @@
+#!/usr/bin/python3
+"""The Bingham channel (cases/bingham_channel.toml: 20 particles across the gap, the yield stress
+as a stress divergence) through the command line and tools/bingham.py, against the exact Bingham
+plane-Poiseuille solution (issue #3 item 2) at the case's end, t = 0.5 s: the profile within 3 %
+of the peak (plug) velocity in the L-infinity norm over the particles, and the plug's half-width
+(the band moving within 1 % of the peak of the centre speed) within half a particle spacing of
+the exact profile's. At 0.5 s the plug speed still changes by about 0.15 % of the peak per 0.05 s
+(printed, not asserted): the run cannot go on to a steady state because the lattice next to the
+plates breaks up at about 0.6 s (docs/VALIDATION.md), so this is not yet the issue's steady
+criterion. Usage: test_bingham_case.py SEDSPH SRC_DIR"""
+import os
+import subprocess
+import sys
+import tempfile
+
+SEDSPH, SRC = sys.argv[1], sys.argv[2]
+sys.path.insert(0, os.path.join(SRC, "tools"))
+import bingham  # noqa: E402
+
+results = []
+
+
+def check(name, cond, detail=""):
+    results.append(bool(cond))
+    print(("ok   " if cond else "FAIL ") + name + ("" if cond else ": " + detail))
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    run = os.path.join(tmp, "bingham")
+    p = subprocess.run([SEDSPH, "run", os.path.join(SRC, "cases", "bingham_channel.toml"), "--out", run, "-q"],
+                       capture_output=True, text=True, timeout=1200)
+    check("the case runs", p.returncode == 0, p.stdout + p.stderr)
+    if p.returncode == 0:
+        r = bingham.analyse(run)
+        print(f"plug speed change over the last interval: {100 * r['plug_speed_change_last_interval_over_peak']:.3f} % of the peak")
+        check(f"L-inf error {100 * r['linf_error_over_peak']:.2f} % of the peak (<= 3 %)", r["linf_error_over_peak"] <= 0.03)
+        dw = r["plug_half_width"] - r["plug_half_width_exact"]
+        check(f"plug half-width {1e3 * r['plug_half_width']:.4f} mm against {1e3 * r['plug_half_width_exact']:.4f} mm "
+              f"(within dx/2 = {0.5e3 * r['dx']:.4f} mm)", abs(dw) <= 0.5 * r["dx"])
+
+print(f"{sum(results)} passed, {len(results) - sum(results)} failed")
+sys.exit(0 if all(results) else 1)
