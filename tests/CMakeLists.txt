@@ -29,7 +29,7 @@ add_test(NAME restart_and_signals COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURC
 # The granular collapse at its own dx = 0.002 m against the published laws (about 25 s).
 add_test(NAME validation_collapse_case COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_collapse_case.py
          $<TARGET_FILE:sedsph> ${CMAKE_SOURCE_DIR})
-# The Bingham channel at its own 20 across against the exact solution at 0.5 s (about 2 min on one thread).
+# The Bingham channel at its own 20 across against the exact solution (about 4 min on one thread).
 add_test(NAME validation_bingham_case COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bingham_case.py
          $<TARGET_FILE:sedsph> ${CMAKE_SOURCE_DIR})
 add_test(NAME profile_tools COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_profile_tools.py

@@ -31,6 +31,18 @@ void Particles::resize(std::size_t n) {
   eta.resize(n); tau_y.resize(n); conc.resize(n); sps.resize(n);
 }
 
+void Particles::reserve(std::size_t n) {
+  for_each_state_field(*this, [n](auto& v) { v.reserve(n); });
+  press.reserve(n); acc.reserve(n); drho.reserve(n); xsph.reserve(n); shear_rate.reserve(n);
+  eta.reserve(n); tau_y.reserve(n); conc.reserve(n); sps.reserve(n);
+}
+
+void Particles::shrink_to_fit() {
+  for_each_state_field(*this, [](auto& v) { v.shrink_to_fit(); });
+  press.shrink_to_fit(); acc.shrink_to_fit(); drho.shrink_to_fit(); xsph.shrink_to_fit(); shear_rate.shrink_to_fit();
+  eta.shrink_to_fit(); tau_y.shrink_to_fit(); conc.shrink_to_fit(); sps.shrink_to_fit();
+}
+
 void Particles::push(const Vec& x, const Vec& u, double rho_, double m, Kind k, std::uint8_t ph) {
   const std::size_t i = size();
   resize(i + 1);

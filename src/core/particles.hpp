@@ -45,6 +45,11 @@ struct Particles {
   bool is_fluid(std::size_t i) const { return kind[i] == Kind::Fluid; }
 
   void resize(std::size_t n);
+  // Capacity for n particles in every field, so that push() does not grow the arrays
+  // geometrically (up to twice the particles' memory, and a copy at each growth).
+  void reserve(std::size_t n);
+  // Drop spare capacity (when the estimate that reserve() was given was too high).
+  void shrink_to_fit();
   // Append one particle (state only; derived fields are sized by resize()).
   void push(const Vec& x, const Vec& u, double rho_, double m, Kind k, std::uint8_t ph);
   // Reorder every state field by perm (new index i takes old index perm[i]).

@@ -278,6 +278,7 @@ Config build_config(const toml::table& top, const std::string& file) {
          {"fourtakas", DensityDiffusion::Fourtakas}});
     cfg.diffusion_delta = r.number("density_diffusion_delta", 0.1, 0.0, 1.0);
     cfg.xsph = r.number("xsph", 0.0, 0.0, 1.0);
+    cfg.shifting = r.number("shifting", 0.0, 0.0, 10.0);
     cfg.interface_k = r.number("interface_k", 0.08, 0.0, 1.0);
     cfg.hydrostatic_init = r.boolean("hydrostatic_init", true);
     cfg.gradient_correction = r.boolean("gradient_correction", false);
@@ -486,7 +487,7 @@ std::string to_toml(const Config& c) {
                                     {"sps", c.sps}, {"sps_stress", c.sps_stress == SpsStress::Lagged ? "lagged" : "current"},
                                     {"artificial_viscosity", c.artificial_alpha},
                                     {"density_diffusion", diff}, {"density_diffusion_delta", c.diffusion_delta},
-                                    {"xsph", c.xsph}, {"interface_k", c.interface_k},
+                                    {"xsph", c.xsph}, {"shifting", c.shifting}, {"interface_k", c.interface_k},
                                     {"hydrostatic_init", c.hydrostatic_init},
                                     {"gradient_correction", c.gradient_correction},
                                     {"viscous_update", c.viscous_update == ViscousUpdate::Implicit ? "implicit" : "explicit"},

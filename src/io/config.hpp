@@ -96,6 +96,7 @@ struct Config {
   DensityDiffusion diffusion = DensityDiffusion::None;
   double diffusion_delta = 0.1;
   double xsph = 0;              // XSPH epsilon; 0 -> off
+  double shifting = 0;          // particle shifting coefficient A (Lind et al. 2012); 0 -> off
   double interface_k = 0.08;    // R_ij (P-11)
   bool hydrostatic_init = true;
   bool gradient_correction = false;  // renormalised velocity gradient (Bonet & Lok 1999)

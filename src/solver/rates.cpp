@@ -209,10 +209,19 @@ struct ForcePass {
   const VelocityGradient& vg;            // FusedSps: the gradient sums
   const SPSModel& sps_model;
   bool yield_divergence;  // sediment-sediment pairs carry the particles' yield stresses in sps_in
+  double inv_w_dx;        // numerics.shifting: 1 / W(dx), for the tensile term (0: no shifting)
+
+  // Lind et al. (2012) particle shifting: grad C_i = sum_j V_j (1 + 0.2 (W_ij/W(dx))^4) grad_i W_ij;
+  // the tensile term (Monaghan 2000) also pushes apart particles that clump on a lattice.
+  double shift_weight(double W) const {
+    const double q = W * inv_w_dx, q2 = q * q;
+    return 1.0 + 0.2 * q2 * q2;
+  }
 
   struct Empty {};
   struct Acc {
     Vec a; double drho = 0, drho_wall = 0; Vec xsph; double sigma = 0, nu = 0; std::uint32_t pairs = 0; std::size_t k = 0;
+    Vec gradc;  // numerics.shifting: the gradient of the particle concentration, with the tensile term
     [[no_unique_address]] std::conditional_t<FusedSps, GradientSums, Empty> grad;
   };
   bool wants(std::size_t i) const { return p.kind[i] == Kind::Fluid || dynamic_bc; }
@@ -315,6 +324,11 @@ struct ForcePass {
       ai.drho += pair::density_diffusion(delta_h_c0, mj * in.inv_rho[j], dij, r2, F, inv_r2e);
       aj.drho += pair::density_diffusion(delta_h_c0, mi * in.inv_rho[i], dji, r2, F, inv_r2e);
     }
+    if (inv_w_dx > 0) {
+      const Vec g = rij * (F * shift_weight(nb.W));
+      ai.gradc += g * (mj * in.inv_rho[j]);
+      aj.gradc -= g * (mi * in.inv_rho[i]);  // grad_j W_ji = -grad_i W_ij
+    }
     if (cfg.xsph > 0) {
       const Vec x = uij * (2.0 / (rhoi + rhoj) * nb.W);
       ai.xsph -= x * mj;  // (u_j - u_i) m_j 2 W/(rho_i + rho_j)
@@ -339,6 +353,10 @@ struct ForcePass {
     const double ur = dot(uij, rij);
     a.sigma = std::max(a.sigma, std::fabs(ur) * inv_r2e);
     // fluid i, boundary j
+    if (inv_w_dx > 0) {  // walls count in the concentration: no shift into them
+      const double Vj = kDim == 2 ? p.spacing[j] * p.spacing[j] : std::pow(p.spacing[j], kDim);
+      a.gradc += rij * (F * shift_weight(nb.W) * Vj);
+    }
     const double nu_i = out.eta[i] * in.inv_rho[i];
     Vec uj = p.vel[j];
     if (extrapolated_bc) {
@@ -407,7 +425,10 @@ struct ForcePass {
       return;
     }
     out.acc[i] = a.a + cfg.gravity + cfg.body_force;
+    // the position update's correction: XSPH, and the shifting velocity -A h |u_i| grad C_i, so
+    // that the step displaces the particle by -A h |u_i| dt grad C_i (Lind et al. 2012)
     out.xsph[i] = a.xsph * cfg.xsph;
+    if (inv_w_dx > 0) out.xsph[i] -= a.gradc * (cfg.shifting * h * norm(p.vel[i]));
   }
 };
 
@@ -487,7 +508,8 @@ void Simulation::compute_rates(double /*t*/) {
       ForcePass<decltype(mix)::value, decltype(fused)::value> f{p, phases_, cfg_, wall_, eos_, pair_in_, p, sigma_, nu_max_, pair_count_, h, eta2,
                                           cfg_.diffusion_delta * h * c0_, cfg_.boundary == BoundaryMethod::Dynamic,
                                           extrapolated, implicit, implicit ? &csr_ : nullptr,
-                                          fused_sps_ ? p.sps_lagged : p.sps, vg, sps_, !eta_yield_.empty()};
+                                          fused_sps_ ? p.sps_lagged : p.sps, vg, sps_, !eta_yield_.empty(),
+                                          cfg_.shifting > 0 ? 1.0 / kernel.W(cfg_.dx) : 0.0};
       if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, f);
       else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, f);
     };

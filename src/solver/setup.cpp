@@ -96,7 +96,7 @@ void hydrostatic_densities(Particles& p, const Config& cfg, const std::vector<Ta
 Particles create_particles(const Config& cfg, const std::vector<TaitEOS>& eos) {
   Particles p;
   const std::size_t expected = estimate_particles(cfg);
-  p.pos.reserve(expected);
+  p.reserve(expected + 16);
   for (const auto& b : cfg.blocks) {
     const auto& ph = cfg.phases[b.phase_index];
     const double mass = ph.rho0 * std::pow(cfg.dx, kDim);
@@ -112,6 +112,7 @@ Particles create_particles(const Config& cfg, const std::vector<TaitEOS>& eos) {
     add_wall(p, cfg.walls[w], cfg.walls[w].moving ? static_cast<std::uint16_t>(w + 1) : 0, cfg.phases[0].rho0, kDim, cfg);
   for (std::size_t i = 0; i < p.size(); ++i) p.id[i] = static_cast<std::uint32_t>(i);
   if (cfg.hydrostatic_init) hydrostatic_densities(p, cfg, eos);
+  p.shrink_to_fit();
   return p;
 }
 

@@ -191,6 +191,37 @@ friction_angle = 0.0
   check_momentum(sim);
 }
 
+// numerics.shifting (Lind et al. 2012): no shift on a perfect lattice (the concentration gradient
+// vanishes by symmetry), and a particle moved towards a neighbour is shifted back, away from it,
+// by -A h |u| grad C per unit time.
+TEST(Operators, ShiftingIsZeroOnALatticeAndPushesADisplacedParticleBack) {
+  Config cfg = patch("", "shifting = 1.0");
+  Simulation sim(cfg);
+  Particles& p = sim.particles();
+  for (auto& u : p.vel) u = Vec{{0.5, 0.0}};
+  sim.compute_rates(0.0);
+  const double dx = cfg.dx, margin = 2.0 * cfg.support();
+  std::size_t centre = 0;
+  double best = 1e9;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec& x = p.pos[i];
+    if (x[0] < margin || x[0] > 1.0 - margin || x[1] < margin || x[1] > 1.0 - margin) continue;
+    EXPECT_LT(norm(p.xsph[i]), 1e-12 * 0.5) << "at " << x[0] << "," << x[1];
+    const double d = norm(x - Vec{{0.5, 0.5}});
+    if (d < best) { best = d; centre = i; }
+  }
+  const std::uint32_t id = p.id[centre];
+  p.pos[centre] += Vec{{0.2 * dx, 0.0}};
+  sim.rebuild_neighbours();  // (re-sorts the particles)
+  sim.compute_rates(0.0);
+  std::size_t moved = p.size();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.id[i] == id) moved = i;
+  ASSERT_LT(moved, p.size());
+  EXPECT_LT(p.xsph[moved][0], 0.0);  // back towards its lattice site
+  EXPECT_LT(std::fabs(p.xsph[moved][1]), 1e-6 * std::fabs(p.xsph[moved][0]));
+}
+
 TEST(Operators, SerialEqualsOpenMP) {
   Simulation a(patch(kSand, "sps = true\ndensity_diffusion = \"molteni\"\nxsph = 0.5"));
   perturb(a, 3);
