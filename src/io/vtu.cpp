@@ -1,17 +1,19 @@
 #include "io/vtu.hpp"
 
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace sedsph {
 
 namespace {
 
-std::string base64(const unsigned char* data, std::size_t len) {
+// Appends the base64 of data[0, len) to out.
+void base64_append(std::string& out, const unsigned char* data, std::size_t len) {
   static const char* tbl = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((len + 2) / 3 * 4);
   std::size_t i = 0;
   for (; i + 2 < len; i += 3) {
     const std::uint32_t v = (data[i] << 16) | (data[i + 1] << 8) | data[i + 2];
@@ -24,17 +26,6 @@ std::string base64(const unsigned char* data, std::size_t len) {
     out += i + 1 < len ? tbl[(v >> 6) & 63] : '=';
     out += '=';
   }
-  return out;
-}
-
-// VTK binary inline data: a UInt32 byte count, then the raw little-endian values, base64'd together.
-template <class T>
-std::string encode(const std::vector<T>& v) {
-  const std::uint32_t bytes = static_cast<std::uint32_t>(v.size() * sizeof(T));
-  std::vector<unsigned char> buf(sizeof(bytes) + bytes);
-  std::memcpy(buf.data(), &bytes, sizeof(bytes));
-  if (bytes) std::memcpy(buf.data() + sizeof(bytes), v.data(), bytes);
-  return base64(buf.data(), buf.size());
 }
 
 template <class T> const char* vtk_type();
@@ -42,10 +33,27 @@ template <> const char* vtk_type<double>() { return "Float64"; }
 template <> const char* vtk_type<std::int32_t>() { return "Int32"; }
 template <> const char* vtk_type<std::uint8_t>() { return "UInt8"; }
 
-template <class T>
-void array(std::ostringstream& os, const char* name, int comps, const std::vector<T>& v) {
-  os << "        <DataArray type=\"" << vtk_type<T>() << "\" Name=\"" << name << "\" NumberOfComponents=\"" << comps
-     << "\" format=\"binary\">\n" << encode(v) << "\n        </DataArray>\n";
+// One DataArray of VTK binary inline data (a UInt32 byte count, then the raw little-endian values,
+// base64'd together), filled one field at a time through a reused byte buffer: a frame costs the
+// document and one field's bytes, not a copy of every field.
+template <class T, class Get>
+void array(std::string& out, std::vector<unsigned char>& buf, const char* name, int comps, std::size_t n, Get get) {
+  out += "        <DataArray type=\"";
+  out += vtk_type<T>();
+  out += "\" Name=\"";
+  out += name;
+  out += "\" NumberOfComponents=\"" + std::to_string(comps) + "\" format=\"binary\">\n";
+  const std::uint32_t bytes = static_cast<std::uint32_t>(n * comps * sizeof(T));
+  buf.resize(sizeof(bytes) + bytes);
+  std::memcpy(buf.data(), &bytes, sizeof(bytes));
+  unsigned char* dst = buf.data() + sizeof(bytes);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < comps; ++k, dst += sizeof(T)) {
+      const T v = get(i, k);
+      std::memcpy(dst, &v, sizeof(T));
+    }
+  base64_append(out, buf.data(), buf.size());
+  out += "\n        </DataArray>\n";
 }
 
 }  // namespace
@@ -53,48 +61,44 @@ void array(std::ostringstream& os, const char* name, int comps, const std::vecto
 std::string vtu_document(const Particles& p, const Config& cfg, double time) {
   (void)cfg;
   const std::size_t n = p.size();
-  std::vector<double> pts(3 * n), vel(3 * n);
-  std::vector<double> rho(n), press(n), eta(n), shear(n), tauy(n), conc(n), speed(n);
-  std::vector<std::int32_t> phase(n), id(n), conn(n), offs(n);
-  std::vector<std::uint8_t> types(n, 1);  // VTK_VERTEX
-  for (std::size_t i = 0; i < n; ++i) {
-    pts[3 * i] = p.pos[i][0]; pts[3 * i + 1] = p.pos[i][1]; pts[3 * i + 2] = 0;
-    vel[3 * i] = p.vel[i][0]; vel[3 * i + 1] = p.vel[i][1]; vel[3 * i + 2] = 0;
-    rho[i] = p.rho[i]; press[i] = p.press[i]; eta[i] = p.eta[i]; shear[i] = p.shear_rate[i];
-    tauy[i] = p.tau_y[i]; conc[i] = p.conc[i]; speed[i] = norm(p.vel[i]);
-    phase[i] = p.kind[i] == Kind::Fluid ? p.phase[i] : -1;
-    id[i] = static_cast<std::int32_t>(p.id[i]);
-    conn[i] = static_cast<std::int32_t>(i);
-    offs[i] = static_cast<std::int32_t>(i + 1);
-  }
-  std::ostringstream os;
-  os.precision(17);
-  os << "<?xml version=\"1.0\"?>\n"
-     << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt32\">\n"
-     << "  <UnstructuredGrid>\n"
-     << "    <FieldData>\n"
-     << "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">" << time
-     << "</DataArray>\n    </FieldData>\n"
-     << "    <Piece NumberOfPoints=\"" << n << "\" NumberOfCells=\"" << n << "\">\n"
-     << "      <PointData Scalars=\"density\" Vectors=\"velocity\">\n";
-  array(os, "velocity", 3, vel);
-  array(os, "speed", 1, speed);
-  array(os, "density", 1, rho);
-  array(os, "pressure", 1, press);
-  array(os, "phase", 1, phase);  // fluid phase index as in the case file, -1 for boundary particles
-  array(os, "viscosity", 1, eta);
-  array(os, "shear_rate", 1, shear);
-  array(os, "yield_stress", 1, tauy);
-  array(os, "concentration", 1, conc);
-  array(os, "id", 1, id);
-  os << "      </PointData>\n      <Points>\n";
-  array(os, "Points", 3, pts);
-  os << "      </Points>\n      <Cells>\n";
-  array(os, "connectivity", 1, conn);
-  array(os, "offsets", 1, offs);
-  array(os, "types", 1, types);
-  os << "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
-  return os.str();
+  std::string out;
+  // 13 doubles, 4 ints and a byte per particle and 15 byte counts, base64 (4/3, rounded up per
+  // array), plus the XML around them: one allocation, no growth
+  out.reserve((n * (13 * 8 + 4 * 4 + 1) + 15 * 4) * 4 / 3 + 15 * 4 + 8192);
+  std::vector<unsigned char> buf;
+  char head[512];
+  std::snprintf(head, sizeof head,
+                "<?xml version=\"1.0\"?>\n"
+                "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt32\">\n"
+                "  <UnstructuredGrid>\n    <FieldData>\n"
+                "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">%.17g"
+                "</DataArray>\n    </FieldData>\n"
+                "    <Piece NumberOfPoints=\"%zu\" NumberOfCells=\"%zu\">\n"
+                "      <PointData Scalars=\"density\" Vectors=\"velocity\">\n",
+                time, n, n);
+  out += head;
+  auto vec3 = [](const Vec& v, int k) { return k < kDim ? v[k] : 0.0; };
+  array<double>(out, buf, "velocity", 3, n, [&](std::size_t i, int k) { return vec3(p.vel[i], k); });
+  array<double>(out, buf, "speed", 1, n, [&](std::size_t i, int) { return norm(p.vel[i]); });
+  array<double>(out, buf, "density", 1, n, [&](std::size_t i, int) { return p.rho[i]; });
+  array<double>(out, buf, "pressure", 1, n, [&](std::size_t i, int) { return p.press[i]; });
+  // fluid phase index as in the case file, -1 for boundary particles
+  array<std::int32_t>(out, buf, "phase", 1, n, [&](std::size_t i, int) {
+    return p.kind[i] == Kind::Fluid ? static_cast<std::int32_t>(p.phase[i]) : -1;
+  });
+  array<double>(out, buf, "viscosity", 1, n, [&](std::size_t i, int) { return p.eta[i]; });
+  array<double>(out, buf, "shear_rate", 1, n, [&](std::size_t i, int) { return p.shear_rate[i]; });
+  array<double>(out, buf, "yield_stress", 1, n, [&](std::size_t i, int) { return p.tau_y[i]; });
+  array<double>(out, buf, "concentration", 1, n, [&](std::size_t i, int) { return p.conc[i]; });
+  array<std::int32_t>(out, buf, "id", 1, n, [&](std::size_t i, int) { return static_cast<std::int32_t>(p.id[i]); });
+  out += "      </PointData>\n      <Points>\n";
+  array<double>(out, buf, "Points", 3, n, [&](std::size_t i, int k) { return vec3(p.pos[i], k); });
+  out += "      </Points>\n      <Cells>\n";
+  array<std::int32_t>(out, buf, "connectivity", 1, n, [](std::size_t i, int) { return static_cast<std::int32_t>(i); });
+  array<std::int32_t>(out, buf, "offsets", 1, n, [](std::size_t i, int) { return static_cast<std::int32_t>(i + 1); });
+  array<std::uint8_t>(out, buf, "types", 1, n, [](std::size_t, int) { return std::uint8_t{1}; });  // VTK_VERTEX
+  out += "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
+  return out;
 }
 
 std::string pvd_document(const std::vector<PvdEntry>& frames) {
