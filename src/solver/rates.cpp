@@ -221,7 +221,8 @@ struct ForcePass {
   struct Empty {};
   struct Acc {
     Vec a; double drho = 0, drho_wall = 0; Vec xsph; double sigma = 0, nu = 0; std::uint32_t pairs = 0; std::size_t k = 0;
-    Vec gradc;  // numerics.shifting: the gradient of the particle concentration, with the tensile term
+    Vec gradc;          // numerics.shifting: the gradient of the particle concentration, with the tensile term
+    double divr = 0;    // numerics.shifting: div r = -sum_j V_j r_ij . grad W (kDim inside the fluid)
     [[no_unique_address]] std::conditional_t<FusedSps, GradientSums, Empty> grad;
   };
   bool wants(std::size_t i) const { return p.kind[i] == Kind::Fluid || dynamic_bc; }
@@ -328,6 +329,8 @@ struct ForcePass {
       const Vec g = rij * (F * shift_weight(nb.W));
       ai.gradc += g * (mj * in.inv_rho[j]);
       aj.gradc -= g * (mi * in.inv_rho[i]);  // grad_j W_ji = -grad_i W_ij
+      ai.divr -= r2 * F * mj * in.inv_rho[j];
+      aj.divr -= r2 * F * mi * in.inv_rho[i];
     }
     if (cfg.xsph > 0) {
       const Vec x = uij * (2.0 / (rhoi + rhoj) * nb.W);
@@ -356,6 +359,7 @@ struct ForcePass {
     if (inv_w_dx > 0) {  // walls count in the concentration: no shift into them
       const double Vj = kDim == 2 ? p.spacing[j] * p.spacing[j] : std::pow(p.spacing[j], kDim);
       a.gradc += rij * (F * shift_weight(nb.W) * Vj);
+      a.divr -= r2 * F * Vj;
     }
     const double nu_i = out.eta[i] * in.inv_rho[i];
     Vec uj = p.vel[j];
@@ -428,7 +432,9 @@ struct ForcePass {
     // the position update's correction: XSPH, and the shifting velocity -A h |u_i| grad C_i, so
     // that the step displaces the particle by -A h |u_i| dt grad C_i (Lind et al. 2012)
     out.xsph[i] = a.xsph * cfg.xsph;
-    if (inv_w_dx > 0) out.xsph[i] -= a.gradc * (cfg.shifting * h * norm(p.vel[i]));
+    // (not at a free surface, where div r falls below kDim - 0.5, as Lee et al. 2008 detect it:
+    // there the shift would push the particle out of the fluid)
+    if (inv_w_dx > 0 && a.divr > kDim - 0.5) out.xsph[i] -= a.gradc * (cfg.shifting * h * norm(p.vel[i]));
   }
 };
 

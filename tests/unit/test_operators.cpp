@@ -192,8 +192,8 @@ friction_angle = 0.0
 }
 
 // numerics.shifting (Lind et al. 2012): no shift on a perfect lattice (the concentration gradient
-// vanishes by symmetry), and a particle moved towards a neighbour is shifted back, away from it,
-// by -A h |u| grad C per unit time.
+// vanishes by symmetry), a particle moved towards a neighbour is shifted back, away from it, by
+// -A h |u| grad C per unit time, and none at a free surface.
 TEST(Operators, ShiftingIsZeroOnALatticeAndPushesADisplacedParticleBack) {
   Config cfg = patch("", "shifting = 1.0");
   Simulation sim(cfg);
@@ -220,6 +220,14 @@ TEST(Operators, ShiftingIsZeroOnALatticeAndPushesADisplacedParticleBack) {
   ASSERT_LT(moved, p.size());
   EXPECT_LT(p.xsph[moved][0], 0.0);  // back towards its lattice site
   EXPECT_LT(std::fabs(p.xsph[moved][1]), 1e-6 * std::fabs(p.xsph[moved][0]));
+  // the patch's edges are free surfaces: no shift out of the fluid there
+  int edge = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.pos[i][1] > 1.0 - dx) {
+      EXPECT_EQ(norm(p.xsph[i]), 0.0) << "at " << p.pos[i][0] << "," << p.pos[i][1];
+      ++edge;
+    }
+  EXPECT_GT(edge, 20);
 }
 
 TEST(Operators, SerialEqualsOpenMP) {
