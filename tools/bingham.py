@@ -71,7 +71,8 @@ def analyse(run_dir, window=WINDOW):
     t_end = frames[-1][0]
     # the steady profile: each particle's velocity and height averaged over the frames of the
     # last `window` seconds (the flow fluctuates by a fraction of a per cent of the peak)
-    used = [(t, path) for t, path in frames if t >= t_end - window - 1e-9] or frames[-1:]
+    half = 0.5 * cfg["run"]["output_interval"]  # frame times are not exact multiples of it
+    used = [(t, path) for t, path in frames if t >= t_end - window - half] or frames[-1:]
     per_frame, centre = [], []
     zsum = usum = None
     for t, path in used:
