@@ -38,5 +38,10 @@ add_test(NAME profile_tools COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}
 # `make test` runs two tests at a time on two cores: one OpenMP thread each, so no test's threads
 # wait at barriers for a core the other test holds; the few runs that ask for two threads wait
 # passively (no spinning that would burn a container's CPU quota and get the machine throttled).
+# The long tests first (CTest runs higher COST first; a clean build has no timings of its own), so
+# that the two longest run side by side instead of one after the other.
+set_tests_properties(validation_bingham_case PROPERTIES COST 300)
+set_tests_properties(validation_test_spinewine PROPERTIES COST 200)
+set_tests_properties(validation_test_still_water_bed PROPERTIES COST 60)
 get_property(SEDSPH_ALL_TESTS DIRECTORY PROPERTY TESTS)
 set_tests_properties(${SEDSPH_ALL_TESTS} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
