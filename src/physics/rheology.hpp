@@ -24,9 +24,12 @@ struct HBPParams {
 
 // HBP effective viscosity, Zhu, Kim & De Kee 2005 regularisation (P-18):
 //   eta = mu0 |g|^(n-1) + (tau_y/|g|)(1 - exp(-m|g|)), |g| floored at shear_rate_min, eta capped.
+// mu0 |g|^(n-1) at a floored shear rate g, uncapped (shared by the two laws below).
+inline double hbp_power_part(double g, const HBPParams& p) { return p.n == 1.0 ? p.mu0 : p.mu0 * std::pow(g, p.n - 1.0); }
+
 inline double hbp_viscosity(double shear, double tau_y, const HBPParams& p) {
   const double g = std::max(shear, p.shear_rate_min);
-  const double power = p.n == 1.0 ? p.mu0 : p.mu0 * std::pow(g, p.n - 1.0);
+  const double power = hbp_power_part(g, p);
   // -expm1(-x)/g keeps the yield part accurate (-> tau_y m) when m g is tiny.
   const double yield = tau_y * (-std::expm1(-p.m * g)) / g;
   return std::min(power + yield, p.eta_max);
@@ -35,8 +38,7 @@ inline double hbp_viscosity(double shear, double tau_y, const HBPParams& p) {
 // The power-law part mu0 |g|^(n-1) of the HBP viscosity alone (the same floor and cap), for the
 // laminar term when the yield part enters as a stress divergence (numerics.yield_term).
 inline double hbp_power_viscosity(double shear, const HBPParams& p) {
-  const double g = std::max(shear, p.shear_rate_min);
-  return std::min(p.n == 1.0 ? p.mu0 : p.mu0 * std::pow(g, p.n - 1.0), p.eta_max);
+  return std::min(hbp_power_part(std::max(shear, p.shear_rate_min), p), p.eta_max);
 }
 
 // Harmonic mean of two viscosities (P-19): 2 a b / (a + b); dominated by the smaller one.

@@ -138,8 +138,7 @@ struct GradientPass {
         out.eta[i] = eta;
         out.sps[i] = {};
       }
-    } else {
-      if (eta_yield) eta_yield[i] = 0;
+    } else {  // (eta_yield is zeroed for every particle before the pass)
       out.tau_y[i] = 0;
       out.eta[i] = ph.nu * p.rho[i];
       out.sps[i] = use_sps ? sps.stress_over_rho(G) : SymTensor{};
@@ -213,6 +212,11 @@ struct ForcePass {
 
   // Lind et al. (2012) particle shifting: grad C_i = sum_j V_j (1 + 0.2 (W_ij/W(dx))^4) grad_i W_ij;
   // the tensile term (Monaghan 2000) also pushes apart particles that clump on a lattice.
+  // A wall particle's volume: its wall's spacing to the dimension (the pressure-extrapolated
+  // walls and the shifting's concentration count walls as filled space).
+  double wall_volume(std::size_t j) const {
+    return kDim == 2 ? p.spacing[j] * p.spacing[j] : std::pow(p.spacing[j], kDim);
+  }
   double shift_weight(double W) const {
     const double q = W * inv_w_dx, q2 = q * q;
     return 1.0 + 0.2 * q2 * q2;
@@ -357,7 +361,7 @@ struct ForcePass {
     a.sigma = std::max(a.sigma, std::fabs(ur) * inv_r2e);
     // fluid i, boundary j
     if (inv_w_dx > 0) {  // walls count in the concentration: no shift into them
-      const double Vj = kDim == 2 ? p.spacing[j] * p.spacing[j] : std::pow(p.spacing[j], kDim);
+      const double Vj = wall_volume(j);
       a.gradc += rij * (F * shift_weight(nb.W) * Vj);
       a.divr -= r2 * F * Vj;
     }
@@ -367,7 +371,7 @@ struct ForcePass {
       // Wall particles carry the pressure extrapolated from the fluid (WallPressurePass) and the
       // fluid's own density (a mirror), so the pressure term of both forms reduces to
       // -V_j (P_i + P_j)/rho_i grad W: the near-wall fluid gets full kernel support.
-      const double Vj = kDim == 2 ? p.spacing[j] * p.spacing[j] : std::pow(p.spacing[j], kDim);
+      const double Vj = wall_volume(j);
       double fr = -Vj * (out.press[i] + out.press[j]) * in.inv_rho[i] * F;
       if (cfg.artificial_alpha > 0)
         fr += pair::artificial_factor(Vj * p.rho[i], cfg.artificial_alpha, h, in.sound[i], p.rho[i], ur, F, inv_r2e);
