@@ -30,7 +30,7 @@ from sedsph_io import frame_list, read_frame  # noqa: E402
 def moment_zz(fr, h, mass, inner):
     """Mean M_zz of the particles `inner` (boolean mask) of a frame, cubic-spline kernel."""
     pts, rho = fr["points"], fr["density"].ravel()
-    V = mass / rho
+    V = (fr["mass"].ravel() if "mass" in fr else mass) / rho  # (frames before the mass field: rho0 dx^2)
     sigma = 10.0 / (7.0 * np.pi * h * h)
     out = []
     for i in np.nonzero(inner)[0]:

@@ -133,7 +133,7 @@ class RunOutput {
 
   void frame(const Simulation& sim) {
     const std::string base = frame_name(frames_.size());
-    write_file_atomic(dir_ + "/frames/" + base + ".vtu", vtu_document(sim.particles(), cfg_, sim.time()));
+    write_vtu(dir_ + "/frames/" + base + ".vtu", sim.particles(), sim.time());
     frames_.push_back({sim.time(), "frames/" + base + ".vtu"});
     write_file_atomic(dir_ + "/frames.pvd", pvd_document(frames_));
     write_profiles(sim, base);
@@ -142,7 +142,7 @@ class RunOutput {
 
   // The state of a failed run, for inspection; not part of the frame list.
   void blowup_frame(const Simulation& sim) {
-    write_file_atomic(dir_ + "/frames/blowup.vtu", vtu_document(sim.particles(), cfg_, sim.time()));
+    write_vtu(dir_ + "/frames/blowup.vtu", sim.particles(), sim.time());
   }
 
   void flush_series() { write_file_atomic(dir_ + "/series.csv", header_ + rows_); }
@@ -153,7 +153,7 @@ class RunOutput {
     s.frames = frames_;
     std::ostringstream name;
     name << dir_ << "/checkpoints/ckpt_" << std::setw(10) << std::setfill('0') << sim.step_count() << ".bin";
-    write_file_atomic(name.str(), checkpoint_bytes(sim.particles(), s));
+    write_checkpoint(name.str(), sim.particles(), s);
     auto all = list_checkpoints(dir_);
     std::error_code ec;
     for (std::size_t k = 2; k < all.size(); ++k) fs::remove(all[k], ec);

@@ -9,34 +9,72 @@
 
 namespace sedsph {
 
-void write_file_atomic(const std::string& path, const std::string& contents) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw IoError("cannot write " + path + ": " + std::strerror(errno));
-  const char* data = contents.data();
-  std::size_t left = contents.size();
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp." + std::to_string(::getpid())) {
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw IoError("cannot write " + path_ + ": " + std::strerror(errno));
+  buf_.reserve(1 << 16);
+}
+
+AtomicFile::~AtomicFile() {
+  if (fd_ >= 0) {  // not committed
+    ::close(fd_);
+    ::unlink(tmp_.c_str());
+  }
+}
+
+void AtomicFile::fail(const std::string& what, int err) {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  ::unlink(tmp_.c_str());
+  throw IoError(what + ": " + std::strerror(err));
+}
+
+void AtomicFile::flush() {
+  const char* data = buf_.data();
+  std::size_t left = buf_.size();
   while (left > 0) {
-    const ssize_t w = ::write(fd, data, left);
+    const ssize_t w = ::write(fd_, data, left);
     if (w < 0) {
       if (errno == EINTR) continue;
-      const int e = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw IoError("cannot write " + path + ": " + std::strerror(e));
+      fail("cannot write " + path_, errno);
     }
     data += w;
     left -= static_cast<std::size_t>(w);
   }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const int e = errno;
-    ::unlink(tmp.c_str());
-    throw IoError("cannot write " + path + ": " + std::strerror(e));
+  buf_.clear();
+}
+
+void AtomicFile::write(const char* data, std::size_t n) {
+  while (n > 0) {
+    if (buf_.size() == buf_.capacity()) flush();
+    const std::size_t k = std::min(n, buf_.capacity() - buf_.size());
+    buf_.insert(buf_.end(), data, data + k);
+    data += k;
+    n -= k;
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+}
+
+void AtomicFile::commit() {
+  flush();
+  if (::fsync(fd_) != 0) fail("cannot write " + path_, errno);
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) {
     const int e = errno;
-    ::unlink(tmp.c_str());
-    throw IoError("cannot rename " + tmp + " to " + path + ": " + std::strerror(e));
+    ::unlink(tmp_.c_str());
+    throw IoError("cannot write " + path_ + ": " + std::strerror(e));
   }
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    const int e = errno;
+    ::unlink(tmp_.c_str());
+    throw IoError("cannot rename " + tmp_ + " to " + path_ + ": " + std::strerror(e));
+  }
+}
+
+void write_file_atomic(const std::string& path, const std::string& contents) {
+  AtomicFile f(path);
+  f.write(contents);
+  f.commit();
 }
 
 void make_directories(const std::string& path) {

@@ -281,6 +281,8 @@ Config build_config(const toml::table& top, const std::string& file) {
     cfg.shifting = r.number("shifting", 0.0, 0.0, 10.0);
     cfg.interface_k = r.number("interface_k", 0.08, 0.0, 1.0);
     cfg.hydrostatic_init = r.boolean("hydrostatic_init", true);
+    cfg.start_mass = r.choice<StartMass>("start_mass", StartMass::Rest,
+                                         {{"rest", StartMass::Rest}, {"compressed", StartMass::Compressed}});
     cfg.gradient_correction = r.boolean("gradient_correction", false);
     cfg.viscous_update = r.choice<ViscousUpdate>("viscous_update", ViscousUpdate::Explicit,
                                                  {{"explicit", ViscousUpdate::Explicit}, {"implicit", ViscousUpdate::Implicit}});
@@ -489,6 +491,7 @@ std::string to_toml(const Config& c) {
                                     {"density_diffusion", diff}, {"density_diffusion_delta", c.diffusion_delta},
                                     {"xsph", c.xsph}, {"shifting", c.shifting}, {"interface_k", c.interface_k},
                                     {"hydrostatic_init", c.hydrostatic_init},
+                                    {"start_mass", c.start_mass == StartMass::Compressed ? "compressed" : "rest"},
                                     {"gradient_correction", c.gradient_correction},
                                     {"viscous_update", c.viscous_update == ViscousUpdate::Implicit ? "implicit" : "explicit"},
                                     {"implicit_tolerance", c.implicit_tolerance},

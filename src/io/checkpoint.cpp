@@ -2,7 +2,6 @@
 
 #include <cstring>
 #include <fstream>
-#include <sstream>
 #include <type_traits>
 
 namespace sedsph {
@@ -10,27 +9,53 @@ namespace sedsph {
 namespace {
 
 constexpr char kMagic[8] = {'S', 'E', 'D', 'S', 'P', 'H', 'C', 'K'};
+constexpr std::uint64_t kFnvOffset = 1469598103934665603ull;
 
+std::uint64_t fnv1a64_update(std::uint64_t h, const char* data, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+// Appends the format's fields to a sink (a string, or a file streamed as it is written) and
+// keeps the running checksum of every byte, so that no copy of the state is made.
+template <class Sink>
 class Writer {
  public:
+  explicit Writer(Sink& out) : out_(out) {}
+  void raw(const char* data, std::size_t n) {
+    sum_ = fnv1a64_update(sum_, data, n);
+    out_.write(data, n);
+  }
   template <class T>
   void pod(const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
-    buf_.append(reinterpret_cast<const char*>(&v), sizeof(T));
+    raw(reinterpret_cast<const char*>(&v), sizeof(T));
   }
   template <class T>
   void vec(const std::vector<T>& v) {
     pod<std::uint64_t>(v.size());
-    buf_.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    raw(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
   void str(const std::string& s) {
     pod<std::uint64_t>(s.size());
-    buf_ += s;
+    raw(s.data(), s.size());
   }
-  std::string& bytes() { return buf_; }
+  void finish() {  // the checksum of everything before it
+    const std::uint64_t sum = sum_;
+    out_.write(reinterpret_cast<const char*>(&sum), sizeof sum);
+  }
 
  private:
-  std::string buf_;
+  Sink& out_;
+  std::uint64_t sum_ = kFnvOffset;
+};
+
+struct StringSink {
+  std::string& s;
+  void write(const char* data, std::size_t n) { s.append(data, n); }
 };
 
 class Reader {
@@ -76,32 +101,39 @@ class Reader {
 
 }  // namespace
 
-std::uint64_t fnv1a64(const char* data, std::size_t n) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(data[i]);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
+std::uint64_t fnv1a64(const char* data, std::size_t n) { return fnv1a64_update(kFnvOffset, data, n); }
 
-std::string checkpoint_bytes(const Particles& particles, const RunState& s) {
-  Writer w;
-  w.bytes().append(kMagic, sizeof kMagic);
-  w.pod<std::uint32_t>(kCheckpointVersion);
-  w.pod<std::uint32_t>(kDim);
-  w.pod(s.time); w.pod(s.dt); w.pod<std::int64_t>(s.step); w.pod(s.escaped); w.pod(s.initial_fluid);
+namespace {
+template <class Sink>
+void write_checkpoint_to(Sink& out, const Particles& particles, const RunState& s) {
+  Writer<Sink> w(out);
+  w.raw(kMagic, sizeof kMagic);
+  w.template pod<std::uint32_t>(kCheckpointVersion);
+  w.template pod<std::uint32_t>(kDim);
+  w.pod(s.time); w.pod(s.dt); w.template pod<std::int64_t>(s.step); w.pod(s.escaped); w.pod(s.initial_fluid);
   w.pod(s.dt_limit);
   w.pod(s.ke_peak); w.pod(s.next_frame); w.pod(s.next_row); w.pod(s.next_checkpoint); w.pod(s.wall_seconds);
   w.pod(s.series_rows);
-  w.pod<std::uint64_t>(s.frames.size());
+  w.template pod<std::uint64_t>(s.frames.size());
   for (const auto& f : s.frames) { w.pod(f.time); w.str(f.file); }
   w.str(s.config_fingerprint);
-  w.pod<std::uint64_t>(particles.size());
+  w.template pod<std::uint64_t>(particles.size());
   for_each_state_field(particles, [&](const auto& v) { w.vec(v); });
-  const std::uint64_t sum = fnv1a64(w.bytes().data(), w.bytes().size());
-  w.pod(sum);
-  return std::move(w.bytes());
+  w.finish();
+}
+}  // namespace
+
+std::string checkpoint_bytes(const Particles& particles, const RunState& s) {
+  std::string b;
+  StringSink sink{b};
+  write_checkpoint_to(sink, particles, s);
+  return b;
+}
+
+void write_checkpoint(const std::string& path, const Particles& particles, const RunState& s) {
+  AtomicFile f(path);
+  write_checkpoint_to(f, particles, s);
+  f.commit();
 }
 
 Checkpoint parse_checkpoint(const std::string& b, const std::string& path) {
@@ -142,11 +174,12 @@ Checkpoint parse_checkpoint(const std::string& b, const std::string& path) {
 }
 
 Checkpoint read_checkpoint(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw CheckpointError("cannot read checkpoint " + path);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_checkpoint(ss.str(), path);
+  std::string b(static_cast<std::size_t>(in.tellg()), '\0');  // read in place: one copy of the file
+  in.seekg(0);
+  if (!in.read(b.data(), static_cast<std::streamsize>(b.size()))) throw CheckpointError("cannot read checkpoint " + path);
+  return parse_checkpoint(b, path);
 }
 
 }  // namespace sedsph

@@ -42,6 +42,8 @@ struct CheckpointError : IoError {
 };
 
 std::string checkpoint_bytes(const Particles& p, const RunState& s);
+// The same bytes streamed to path, atomically (io/atomic_file.hpp): no copy of the state in memory.
+void write_checkpoint(const std::string& path, const Particles& p, const RunState& s);
 Checkpoint parse_checkpoint(const std::string& bytes, const std::string& path_for_errors);
 Checkpoint read_checkpoint(const std::string& path);
 

@@ -27,6 +27,7 @@ enum class SpsStress { Current, Lagged };
 // the divergence of each particle's yield stress, m_j (tau_i/rho_i^2 + tau_j/rho_j^2) . grad W,
 // the power-law part staying in the laminar term (docs/VALIDATION.md, the Bingham channel).
 enum class YieldTerm { PairViscosity, StressDivergence };
+enum class StartMass { Rest, Compressed };  // m = rho0 dx^dim (MODEL.md §1), or the start density's
 
 struct PhaseConfig {
   std::string name;
@@ -99,6 +100,7 @@ struct Config {
   double shifting = 0;          // particle shifting coefficient A (Lind et al. 2012); 0 -> off
   double interface_k = 0.08;    // R_ij (P-11)
   bool hydrostatic_init = true;
+  StartMass start_mass = StartMass::Rest;  // with the hydrostatic start: rho0 dx^dim or rho dx^dim
   bool gradient_correction = false;  // renormalised velocity gradient (Bonet & Lok 1999)
   ViscousUpdate viscous_update = ViscousUpdate::Explicit;  // implicit: backward-Euler laminar term, no viscous dt bound
   double implicit_tolerance = 1e-6;  // relative residual of the implicit viscous solve

@@ -1,8 +1,9 @@
 #include "io/vtu.hpp"
 
+#include "io/atomic_file.hpp"
+
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -11,61 +12,66 @@ namespace sedsph {
 
 namespace {
 
-// Appends the base64 of data[0, len) to out.
-void base64_append(std::string& out, const unsigned char* data, std::size_t len) {
-  static const char* tbl = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::size_t i = 0;
-  for (; i + 2 < len; i += 3) {
-    const std::uint32_t v = (data[i] << 16) | (data[i + 1] << 8) | data[i + 2];
-    out += tbl[(v >> 18) & 63]; out += tbl[(v >> 12) & 63]; out += tbl[(v >> 6) & 63]; out += tbl[v & 63];
+// Base64 of a byte stream, written to the file as it comes (3 bytes -> 4 characters).
+class Base64 {
+ public:
+  explicit Base64(AtomicFile& f) : f_(f) {}
+  void put(const void* data, std::size_t len) {
+    const auto* b = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < len; ++i) {
+      pending_[n_++] = b[i];
+      if (n_ == 3) { emit(3); n_ = 0; }
+    }
   }
-  if (i < len) {
-    std::uint32_t v = data[i] << 16;
-    if (i + 1 < len) v |= data[i + 1] << 8;
-    out += tbl[(v >> 18) & 63]; out += tbl[(v >> 12) & 63];
-    out += i + 1 < len ? tbl[(v >> 6) & 63] : '=';
-    out += '=';
+  void finish() {  // the last one or two bytes, padded with '='
+    if (n_ == 0) return;
+    for (int k = n_; k < 3; ++k) pending_[k] = 0;
+    emit(n_);
+    n_ = 0;
   }
-}
+
+ private:
+  void emit(int bytes) {
+    static const char* tbl = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    const std::uint32_t v = (pending_[0] << 16) | (pending_[1] << 8) | pending_[2];
+    f_.put(tbl[(v >> 18) & 63]);
+    f_.put(tbl[(v >> 12) & 63]);
+    f_.put(bytes > 1 ? tbl[(v >> 6) & 63] : '=');
+    f_.put(bytes > 2 ? tbl[v & 63] : '=');
+  }
+  AtomicFile& f_;
+  unsigned char pending_[3] = {0, 0, 0};
+  int n_ = 0;
+};
 
 template <class T> const char* vtk_type();
 template <> const char* vtk_type<double>() { return "Float64"; }
 template <> const char* vtk_type<std::int32_t>() { return "Int32"; }
 template <> const char* vtk_type<std::uint8_t>() { return "UInt8"; }
 
-// One DataArray of VTK binary inline data (a UInt32 byte count, then the raw little-endian values,
-// base64'd together), filled one field at a time through a reused byte buffer: a frame costs the
-// document and one field's bytes, not a copy of every field.
+// One DataArray of VTK binary inline data: a UInt32 byte count, then the raw little-endian
+// values, base64'd together, streamed to the file (a frame is never held in memory).
 template <class T, class Get>
-void array(std::string& out, std::vector<unsigned char>& buf, const char* name, int comps, std::size_t n, Get get) {
-  out += "        <DataArray type=\"";
-  out += vtk_type<T>();
-  out += "\" Name=\"";
-  out += name;
-  out += "\" NumberOfComponents=\"" + std::to_string(comps) + "\" format=\"binary\">\n";
+void array(AtomicFile& out, const char* name, int comps, std::size_t n, Get get) {
+  out.write(std::string("        <DataArray type=\"") + vtk_type<T>() + "\" Name=\"" + name + "\" NumberOfComponents=\"" +
+            std::to_string(comps) + "\" format=\"binary\">\n");
   const std::uint32_t bytes = static_cast<std::uint32_t>(n * comps * sizeof(T));
-  buf.resize(sizeof(bytes) + bytes);
-  std::memcpy(buf.data(), &bytes, sizeof(bytes));
-  unsigned char* dst = buf.data() + sizeof(bytes);
+  Base64 b64(out);
+  b64.put(&bytes, sizeof(bytes));
   for (std::size_t i = 0; i < n; ++i)
-    for (int k = 0; k < comps; ++k, dst += sizeof(T)) {
+    for (int k = 0; k < comps; ++k) {
       const T v = get(i, k);
-      std::memcpy(dst, &v, sizeof(T));
+      b64.put(&v, sizeof(T));
     }
-  base64_append(out, buf.data(), buf.size());
-  out += "\n        </DataArray>\n";
+  b64.finish();
+  out.write("\n        </DataArray>\n");
 }
 
 }  // namespace
 
-std::string vtu_document(const Particles& p, const Config& cfg, double time) {
-  (void)cfg;
+void write_vtu(const std::string& path, const Particles& p, double time) {
   const std::size_t n = p.size();
-  std::string out;
-  // 13 doubles, 4 ints and a byte per particle and 15 byte counts, base64 (4/3, rounded up per
-  // array), plus the XML around them: one allocation, no growth
-  out.reserve((n * (13 * 8 + 4 * 4 + 1) + 15 * 4) * 4 / 3 + 15 * 4 + 8192);
-  std::vector<unsigned char> buf;
+  AtomicFile out(path);
   char head[512];
   std::snprintf(head, sizeof head,
                 "<?xml version=\"1.0\"?>\n"
@@ -76,29 +82,30 @@ std::string vtu_document(const Particles& p, const Config& cfg, double time) {
                 "    <Piece NumberOfPoints=\"%zu\" NumberOfCells=\"%zu\">\n"
                 "      <PointData Scalars=\"density\" Vectors=\"velocity\">\n",
                 time, n, n);
-  out += head;
+  out.write(head);
   auto vec3 = [](const Vec& v, int k) { return k < kDim ? v[k] : 0.0; };
-  array<double>(out, buf, "velocity", 3, n, [&](std::size_t i, int k) { return vec3(p.vel[i], k); });
-  array<double>(out, buf, "speed", 1, n, [&](std::size_t i, int) { return norm(p.vel[i]); });
-  array<double>(out, buf, "density", 1, n, [&](std::size_t i, int) { return p.rho[i]; });
-  array<double>(out, buf, "pressure", 1, n, [&](std::size_t i, int) { return p.press[i]; });
+  array<double>(out, "velocity", 3, n, [&](std::size_t i, int k) { return vec3(p.vel[i], k); });
+  array<double>(out, "speed", 1, n, [&](std::size_t i, int) { return norm(p.vel[i]); });
+  array<double>(out, "density", 1, n, [&](std::size_t i, int) { return p.rho[i]; });
+  array<double>(out, "mass", 1, n, [&](std::size_t i, int) { return p.mass[i]; });
+  array<double>(out, "pressure", 1, n, [&](std::size_t i, int) { return p.press[i]; });
   // fluid phase index as in the case file, -1 for boundary particles
-  array<std::int32_t>(out, buf, "phase", 1, n, [&](std::size_t i, int) {
+  array<std::int32_t>(out, "phase", 1, n, [&](std::size_t i, int) {
     return p.kind[i] == Kind::Fluid ? static_cast<std::int32_t>(p.phase[i]) : -1;
   });
-  array<double>(out, buf, "viscosity", 1, n, [&](std::size_t i, int) { return p.eta[i]; });
-  array<double>(out, buf, "shear_rate", 1, n, [&](std::size_t i, int) { return p.shear_rate[i]; });
-  array<double>(out, buf, "yield_stress", 1, n, [&](std::size_t i, int) { return p.tau_y[i]; });
-  array<double>(out, buf, "concentration", 1, n, [&](std::size_t i, int) { return p.conc[i]; });
-  array<std::int32_t>(out, buf, "id", 1, n, [&](std::size_t i, int) { return static_cast<std::int32_t>(p.id[i]); });
-  out += "      </PointData>\n      <Points>\n";
-  array<double>(out, buf, "Points", 3, n, [&](std::size_t i, int k) { return vec3(p.pos[i], k); });
-  out += "      </Points>\n      <Cells>\n";
-  array<std::int32_t>(out, buf, "connectivity", 1, n, [](std::size_t i, int) { return static_cast<std::int32_t>(i); });
-  array<std::int32_t>(out, buf, "offsets", 1, n, [](std::size_t i, int) { return static_cast<std::int32_t>(i + 1); });
-  array<std::uint8_t>(out, buf, "types", 1, n, [](std::size_t, int) { return std::uint8_t{1}; });  // VTK_VERTEX
-  out += "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
-  return out;
+  array<double>(out, "viscosity", 1, n, [&](std::size_t i, int) { return p.eta[i]; });
+  array<double>(out, "shear_rate", 1, n, [&](std::size_t i, int) { return p.shear_rate[i]; });
+  array<double>(out, "yield_stress", 1, n, [&](std::size_t i, int) { return p.tau_y[i]; });
+  array<double>(out, "concentration", 1, n, [&](std::size_t i, int) { return p.conc[i]; });
+  array<std::int32_t>(out, "id", 1, n, [&](std::size_t i, int) { return static_cast<std::int32_t>(p.id[i]); });
+  out.write("      </PointData>\n      <Points>\n");
+  array<double>(out, "Points", 3, n, [&](std::size_t i, int k) { return vec3(p.pos[i], k); });
+  out.write("      </Points>\n      <Cells>\n");
+  array<std::int32_t>(out, "connectivity", 1, n, [](std::size_t i, int) { return static_cast<std::int32_t>(i); });
+  array<std::int32_t>(out, "offsets", 1, n, [](std::size_t i, int) { return static_cast<std::int32_t>(i + 1); });
+  array<std::uint8_t>(out, "types", 1, n, [](std::size_t, int) { return std::uint8_t{1}; });  // VTK_VERTEX
+  out.write("      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n");
+  out.commit();
 }
 
 std::string pvd_document(const std::vector<PvdEntry>& frames) {

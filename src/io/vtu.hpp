@@ -5,11 +5,11 @@
 #include <vector>
 
 #include "core/particles.hpp"
-#include "io/config.hpp"
 
 namespace sedsph {
 
-std::string vtu_document(const Particles& p, const Config& cfg, double time);
+// Written atomically (io/atomic_file.hpp) and streamed: a frame costs no memory per particle.
+void write_vtu(const std::string& path, const Particles& p, double time);
 
 struct PvdEntry {
   double time;

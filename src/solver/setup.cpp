@@ -82,7 +82,9 @@ void hydrostatic_densities(Particles& p, const Config& cfg, const std::vector<Ta
   if (fluid.empty()) return;
   std::sort(fluid.begin(), fluid.end(), [&](auto a, auto b) { return p.pos[a][0] < p.pos[b][0]; });
   const double tol = 1e-6 * cfg.dx;
-  auto own = [&](std::size_t j) { return cfg.phases[p.phase[j]].rho0 * g * cfg.dx; };  // weight per unit area
+  const bool compressed = cfg.start_mass == StartMass::Compressed;
+  // weight per unit area: of the rest density, or with the compressed start of the particle's density
+  auto own = [&](std::size_t j) { return (compressed ? p.rho[j] : cfg.phases[p.phase[j]].rho0) * g * cfg.dx; };
   // The fluid particles of the column around x, as a range of `fluid`.
   auto column = [&](double x) {
     auto lo = std::lower_bound(fluid.begin(), fluid.end(), x - 0.5 * cfg.dx - tol,
@@ -92,23 +94,35 @@ void hydrostatic_densities(Particles& p, const Config& cfg, const std::vector<Ta
     return std::pair{lo, hi};
   };
   std::vector<double> P(p.size(), 0.0), water(p.size(), 0.0);  // start pressure; its water part
-  for (std::size_t i : fluid) {
-    const auto [lo, hi] = column(p.pos[i][0]);
-    double weight = 0.5 * own(i), water_weight = 0;
-    for (auto it = lo; it != hi; ++it) {
-      const std::size_t j = *it;
-      if (p.pos[j][1] <= p.pos[i][1]) continue;
-      weight += own(j);
-      if (!cfg.phases[p.phase[j]].is_sediment()) water_weight += own(j);
+  // With the compressed start twice: the weight above from the rest densities, then from the
+  // densities that weight gives (the second pass changes P by the fluid's compression P/(rho c^2)).
+  for (int pass = 0; pass < (compressed ? 2 : 1); ++pass) {
+    for (std::size_t i : fluid) {
+      const auto [lo, hi] = column(p.pos[i][0]);
+      double weight = 0.5 * own(i), water_weight = 0;
+      for (auto it = lo; it != hi; ++it) {
+        const std::size_t j = *it;
+        if (p.pos[j][1] <= p.pos[i][1]) continue;
+        weight += own(j);
+        if (!cfg.phases[p.phase[j]].is_sediment()) water_weight += own(j);
+      }
+      P[i] = weight;
+      water[i] = water_weight;
     }
-    P[i] = weight;
-    water[i] = water_weight;
+    for (std::size_t i : fluid) {
+      if (cfg.phases[p.phase[i]].is_sediment()) p.p_background[i] = water[i];
+      p.rho[i] = eos[p.phase[i]].density(std::max(0.0, P[i] - p.p_background[i]));
+      p.rho0[i] = p.rho[i];
+    }
   }
-  for (std::size_t i : fluid) {
-    if (cfg.phases[p.phase[i]].is_sediment()) p.p_background[i] = water[i];
-    p.rho[i] = eos[p.phase[i]].density(std::max(0.0, P[i] - p.p_background[i]));
-    p.rho0[i] = p.rho[i];
-  }
+  // numerics.start_mass = "compressed": the mass of a particle is its density times its lattice
+  // cell, so that the volumes m/rho tile the blocks. With the rest mass rho0 dx^dim (MODEL.md §1)
+  // on the uncompressed lattice the density exceeds the particles' number density by the
+  // compression, a mismatch that continuity keeps, and the symmetric pressure term then needs a
+  // pressure gradient steeper by about three times the compression to hold a column at rest
+  // (2-3 % in the hydrostatic tank; docs/VALIDATION.md).
+  if (compressed)
+    for (std::size_t i : fluid) p.mass[i] = p.rho[i] * std::pow(cfg.dx, kDim);
   if (cfg.boundary != BoundaryMethod::Dynamic) return;
   // Dynamic boundary particles hold the fluid up by their own pressure: started at rho0 they
   // must first be compressed by the fluid falling onto them, which sets the tank sloshing. Each
@@ -128,12 +142,13 @@ void hydrostatic_densities(Particles& p, const Config& cfg, const std::vector<Ta
     for (auto it = lo; it != hi; ++it) {
       const std::size_t j = *it;
       if (p.pos[j][1] > zb) weight += own(j);
-      if (p.pos[j][1] < zlow) { zlow = p.pos[j][1]; rho_low = cfg.phases[p.phase[j]].rho0; }
+      if (p.pos[j][1] < zlow) { zlow = p.pos[j][1]; rho_low = compressed ? p.rho[j] : cfg.phases[p.phase[j]].rho0; }
     }
     const double below = zlow - 0.5 * cfg.dx - zb;
     if (below > 0) weight += rho_low * g * below;
     p.rho[i] = eos[p.phase[i]].density(weight);
     p.rho0[i] = p.rho[i];
+    if (compressed) p.mass[i] = p.rho[i] * std::pow(p.spacing[i], kDim);  // as the fluid's: m/rho is its cell
   }
 }
 
