@@ -111,6 +111,12 @@ void NeighbourList::build_lists(const std::vector<Vec>& pos, bool parallel, cons
     longest_ = std::max(longest_, offset_[i + 1]);
     offset_[i + 1] += offset_[i];
   }
+  if (index_.capacity() < offset_[n]) {
+    // a fresh array with 1/16 to spare: the old entries are overwritten below, so free them
+    // first (a growing resize would copy them and hold both arrays, up to twice the need)
+    std::vector<std::uint32_t>().swap(index_);
+    index_.reserve(offset_[n] + offset_[n] / 16);
+  }
   index_.resize(offset_[n]);
 #pragma omp parallel for schedule(static) num_threads(nthreads) if (parallel)
   for (int k = 0; k < nchunk; ++k) {
