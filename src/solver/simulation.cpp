@@ -111,6 +111,7 @@ double Simulation::next_dt(const TimeStepBounds& b, DtLimit& limit) const {
 // Prescribed motion: wall particles move with their wall's velocity while it is active.
 void Simulation::move_boundaries(double t_from, double t_to) {
   const std::size_t n = p_.size();
+#pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
   for (std::size_t i = 0; i < n; ++i) {
     if (p_.kind[i] != Kind::Boundary || p_.motion[i] == 0) continue;
     const WallConfig& w = cfg_.walls[p_.motion[i] - 1];
@@ -217,6 +218,7 @@ void Simulation::remove_escaped() {
   const std::size_t n = p_.size();
   auto escapes = [&](std::size_t i) { return p_.kind[i] == Kind::Fluid && !cfg_.domain.contains(p_.pos[i]); };
   std::size_t count = 0;
+#pragma omp parallel for reduction(+ : count) schedule(static) if (n >= kParallelLoopMin)
   for (std::size_t i = 0; i < n; ++i) count += escapes(i);
   if (!count) return;  // the usual case: no allocation in the step
   std::vector<std::uint8_t> flag(n, 0);
@@ -234,22 +236,30 @@ void Simulation::remove_escaped() {
 
 void Simulation::validate_state() const {
   const std::size_t n = p_.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (p_.kind[i] != Kind::Fluid) continue;
-    const double r = p_.rho[i] / eos_[p_.phase[i]].rho0;
-    const bool finite = std::isfinite(p_.pos[i][0]) && std::isfinite(p_.pos[i][1]) && std::isfinite(p_.vel[i][0]) &&
-                        std::isfinite(p_.vel[i][1]) && std::isfinite(p_.rho[i]);
-    if (!finite || std::fabs(r - 1.0) > cfg_.density_band) {
-      std::ostringstream os;
-      os << (finite ? "density out of band" : "non-finite value") << " at step " << steps_ << ", t = " << time_
-         << " s: particle " << p_.id[i] << " (phase " << cfg_.phases[p_.phase[i]].name << ") at (" << p_.pos[i][0]
-         << ", " << p_.pos[i][1] << ") has rho = " << p_.rho[i] << " (rho/rho0 = " << r << "), |u| = " << norm(p_.vel[i]);
-      if (finite) os << "; checks.density_band = " << cfg_.density_band;
-      BlowUp e(os.str());
-      e.particle = i;
-      throw e;
-    }
-  }
+  auto finite = [&](std::size_t i) {
+    return std::isfinite(p_.pos[i][0]) && std::isfinite(p_.pos[i][1]) && std::isfinite(p_.vel[i][0]) &&
+           std::isfinite(p_.vel[i][1]) && std::isfinite(p_.rho[i]);
+  };
+  auto bad = [&](std::size_t i) {
+    return p_.kind[i] == Kind::Fluid && (!finite(i) || std::fabs(p_.rho[i] / eos_[p_.phase[i]].rho0 - 1.0) > cfg_.density_band);
+  };
+  // the first bad particle in index order, whatever the threads (the diagnostic names it)
+  std::size_t first = n;
+#pragma omp parallel for reduction(min : first) schedule(static) if (n >= kParallelLoopMin)
+  for (std::size_t i = 0; i < n; ++i)
+    if (bad(i)) first = std::min(first, i);
+  if (first == n) return;
+  const std::size_t i = first;
+  const double r = p_.rho[i] / eos_[p_.phase[i]].rho0;
+  const bool finite_i = finite(i);
+  std::ostringstream os;
+  os << (finite_i ? "density out of band" : "non-finite value") << " at step " << steps_ << ", t = " << time_
+     << " s: particle " << p_.id[i] << " (phase " << cfg_.phases[p_.phase[i]].name << ") at (" << p_.pos[i][0]
+     << ", " << p_.pos[i][1] << ") has rho = " << p_.rho[i] << " (rho/rho0 = " << r << "), |u| = " << norm(p_.vel[i]);
+  if (finite_i) os << "; checks.density_band = " << cfg_.density_band;
+  BlowUp e(os.str());
+  e.particle = i;
+  throw e;
 }
 
 Stats Simulation::stats() const {
