@@ -1,5 +1,6 @@
 #include "io/atomic_file.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -36,7 +37,8 @@ void AtomicFile::flush() {
     const ssize_t w = ::write(fd_, data, left);
     if (w < 0) {
       if (errno == EINTR) continue;
-      fail("cannot write " + path_, errno);
+      const int e = errno;
+      fail("cannot write " + path_, e);
     }
     data += w;
     left -= static_cast<std::size_t>(w);
@@ -56,19 +58,11 @@ void AtomicFile::write(const char* data, std::size_t n) {
 
 void AtomicFile::commit() {
   flush();
-  if (::fsync(fd_) != 0) fail("cannot write " + path_, errno);
+  if (::fsync(fd_) != 0) { const int e = errno; fail("cannot write " + path_, e); }
   const int fd = fd_;
-  fd_ = -1;
-  if (::close(fd) != 0) {
-    const int e = errno;
-    ::unlink(tmp_.c_str());
-    throw IoError("cannot write " + path_ + ": " + std::strerror(e));
-  }
-  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
-    const int e = errno;
-    ::unlink(tmp_.c_str());
-    throw IoError("cannot rename " + tmp_ + " to " + path_ + ": " + std::strerror(e));
-  }
+  fd_ = -1;  // closed below whatever happens: fail() then only removes the temporary
+  if (::close(fd) != 0) { const int e = errno; fail("cannot write " + path_, e); }
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) { const int e = errno; fail("cannot rename " + tmp_ + " to " + path_, e); }
 }
 
 void write_file_atomic(const std::string& path, const std::string& contents) {

@@ -83,8 +83,9 @@ void hydrostatic_densities(Particles& p, const Config& cfg, const std::vector<Ta
   std::sort(fluid.begin(), fluid.end(), [&](auto a, auto b) { return p.pos[a][0] < p.pos[b][0]; });
   const double tol = 1e-6 * cfg.dx;
   const bool compressed = cfg.start_mass == StartMass::Compressed;
-  // weight per unit area: of the rest density, or with the compressed start of the particle's density
-  auto own = [&](std::size_t j) { return (compressed ? p.rho[j] : cfg.phases[p.phase[j]].rho0) * g * cfg.dx; };
+  // the density a particle weighs with: its rest density, or with the compressed start its own
+  auto weighing = [&](std::size_t j) { return compressed ? p.rho[j] : cfg.phases[p.phase[j]].rho0; };
+  auto own = [&](std::size_t j) { return weighing(j) * g * cfg.dx; };  // weight per unit area
   // The fluid particles of the column around x, as a range of `fluid`.
   auto column = [&](double x) {
     auto lo = std::lower_bound(fluid.begin(), fluid.end(), x - 0.5 * cfg.dx - tol,
@@ -142,7 +143,7 @@ void hydrostatic_densities(Particles& p, const Config& cfg, const std::vector<Ta
     for (auto it = lo; it != hi; ++it) {
       const std::size_t j = *it;
       if (p.pos[j][1] > zb) weight += own(j);
-      if (p.pos[j][1] < zlow) { zlow = p.pos[j][1]; rho_low = compressed ? p.rho[j] : cfg.phases[p.phase[j]].rho0; }
+      if (p.pos[j][1] < zlow) { zlow = p.pos[j][1]; rho_low = weighing(j); }
     }
     const double below = zlow - 0.5 * cfg.dx - zb;
     if (below > 0) weight += rho_low * g * below;
