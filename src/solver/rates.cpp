@@ -328,14 +328,16 @@ struct ForcePass {
     const std::size_t i = si.i, j = nb.j;
     const Vec& rij = nb.rij;
     const double r2 = nb.r2, F = nb.F;
-    ++ai.pairs; ++aj.pairs;
+    // The time-step data (pair count, the largest sigma and nu) go to i only: every pair is seen
+    // by its i, so the pass's maxima are the same, and j's accumulator is not touched for them.
+    ai.pairs += 2;
     if constexpr (FusedSps) vg.fluid_pair(i, si.volume, si.vel, nb, ai.grad, aj.grad);
     const double mi = si.mass, mj = p.mass[j];
     const double inv_r2e = 1.0 / (r2 + eta2);
     const Vec uij = si.vel - p.vel[j];
     const double ur = dot(uij, rij);  // = u_ji . r_ji
     const double sig = std::fabs(ur) * inv_r2e;
-    ai.sigma = std::max(ai.sigma, sig); aj.sigma = std::max(aj.sigma, sig);
+    ai.sigma = std::max(ai.sigma, sig);
     constexpr bool kMany = Mix == PhaseMix::Many;
     const std::uint8_t phi = kMany ? si.phase : 0, phj = kMany ? p.phase[j] : 0;
     const PhaseData& pi = kMany ? phases[phi] : phase0;
@@ -365,7 +367,7 @@ struct ForcePass {
       store_viscous(i, j, r2, F, inv_r2e, 1.0, ai);
       store_viscous(j, i, r2, F, inv_r2e, 1.0, aj);
     }
-    ai.nu = std::max(ai.nu, nu_ij); aj.nu = std::max(aj.nu, nu_ij);
+    ai.nu = std::max(ai.nu, nu_ij);
     if (alpha > 0) {
       const double cij = 0.5 * (si.sound + in.sound[j]);
       fr += pair::artificial_factor(1.0, alpha, h, cij, 0.5 * (rhoi + rhoj), ur, F, inv_r2e);
