@@ -56,6 +56,12 @@ void Particles::keep_rheology_fields(bool keep) {
   }
 }
 
+void Particles::keep_lagged_sps(bool keep) {
+  lagged_sps = keep;
+  if (keep) sps_lagged.resize(size());
+  else std::vector<SymTensor>().swap(sps_lagged);
+}
+
 void Particles::push(const Vec& x, const Vec& u, double rho_, double m, Kind k, std::uint8_t ph) {
   const std::size_t i = size();
   resize(i + 1);

@@ -27,8 +27,10 @@ struct Particles {
   // integrator start-of-step copies
   std::vector<Vec> pos0, vel0;
   std::vector<double> rho0;
-  // SPS stress / rho that the next evaluation uses when it is lagged (numerics.sps_stress)
+  // SPS stress / rho that the next evaluation uses when it is lagged (numerics.sps_stress): a
+  // state field only while lagged_sps (such a case); empty otherwise.
   std::vector<SymTensor> sps_lagged;
+  bool lagged_sps = true;
 
   // --- derived per evaluation ---
   std::vector<double> press;           // from the EOS
@@ -55,6 +57,8 @@ struct Particles {
   void shrink_to_fit();
   // Size (keep = true) or drop and free the velocity-gradient fields.
   void keep_rheology_fields(bool keep);
+  // Size (keep = true, zero for new entries) or drop and free the lagged SPS stress.
+  void keep_lagged_sps(bool keep);
   // Append one particle (state only; derived fields are sized by resize()).
   void push(const Vec& x, const Vec& u, double rho_, double m, Kind k, std::uint8_t ph);
   // Reorder every state field by perm (new index i takes old index perm[i]).
@@ -64,12 +68,13 @@ struct Particles {
 };
 
 // Visit every state field (the fields sorted, compacted and saved in checkpoints), in one fixed
-// order; works on const and non-const particles.
+// order (the lagged SPS stress only where it is kept); works on const and non-const particles.
 template <class P, class F>
 void for_each_state_field(P& p, F&& f) {
   f(p.pos); f(p.vel); f(p.rho); f(p.mass); f(p.p_background); f(p.kind); f(p.phase);
   f(p.layer); f(p.no_slip); f(p.motion); f(p.id); f(p.normal); f(p.wall_dist); f(p.spacing);
-  f(p.pos0); f(p.vel0); f(p.rho0); f(p.sps_lagged);
+  f(p.pos0); f(p.vel0); f(p.rho0);
+  if (p.lagged_sps) f(p.sps_lagged);
 }
 
 }  // namespace sedsph

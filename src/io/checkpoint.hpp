@@ -15,7 +15,8 @@
 
 namespace sedsph {
 
-inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: the lagged SPS stress is a state field
+// 2: the lagged SPS stress is a state field; 3: saved only by the cases that use it (a flag)
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 // Everything besides the particles that a run needs to continue exactly.
 struct RunState {

@@ -72,6 +72,7 @@ void Simulation::init(bool fresh) {
   fused_sps_ = cfg_.sps && cfg_.sps_stress == SpsStress::Lagged && !any_sediment;
   need_gradient_ = (cfg_.sps && !fused_sps_) || any_sediment;
   p_.keep_rheology_fields(cfg_.sps || any_sediment);
+  p_.keep_lagged_sps(fused_sps_);
   if (fresh)
     for (std::size_t i = 0; i < p_.size(); ++i) initial_fluid_ += p_.is_fluid(i);
   remove_escaped();
