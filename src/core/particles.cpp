@@ -62,6 +62,12 @@ void Particles::keep_lagged_sps(bool keep) {
   else std::vector<SymTensor>().swap(sps_lagged);
 }
 
+void Particles::keep_background(bool keep) {
+  background = keep;
+  if (keep) p_background.resize(size());
+  else std::vector<double>().swap(p_background);
+}
+
 void Particles::push(const Vec& x, const Vec& u, double rho_, double m, Kind k, std::uint8_t ph) {
   const std::size_t i = size();
   resize(i + 1);

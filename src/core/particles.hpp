@@ -14,7 +14,8 @@ struct Particles {
   // --- state (saved in checkpoints, permuted when particles are sorted by cell) ---
   std::vector<Vec> pos, vel;
   std::vector<double> rho, mass;
-  std::vector<double> p_background;  // Tait background pressure per particle (MODEL.md §7)
+  std::vector<double> p_background;  // Tait background pressure per particle (MODEL.md §7): a state
+                                     // field only while background (a case with sediment; else 0)
   std::vector<Kind> kind;
   std::vector<std::uint8_t> phase;     // fluid: phase index; boundary: index of its fluid-facing phase
   std::vector<std::uint8_t> layer;     // boundary: 0 on the wall line (repulsive source), 1.. outward
@@ -31,6 +32,7 @@ struct Particles {
   // state field only while lagged_sps (such a case); empty otherwise.
   std::vector<SymTensor> sps_lagged;
   bool lagged_sps = true;
+  bool background = true;
 
   // --- derived per evaluation ---
   std::vector<double> press;           // from the EOS
@@ -59,6 +61,9 @@ struct Particles {
   void keep_rheology_fields(bool keep);
   // Size (keep = true, zero for new entries) or drop and free the lagged SPS stress.
   void keep_lagged_sps(bool keep);
+  // ... the background pressures (dropped only where all are 0: water-only cases)
+  void keep_background(bool keep);
+  double background_pressure(std::size_t i) const { return background ? p_background[i] : 0.0; }
   // Append one particle (state only; derived fields are sized by resize()).
   void push(const Vec& x, const Vec& u, double rho_, double m, Kind k, std::uint8_t ph);
   // Reorder every state field by perm (new index i takes old index perm[i]).
@@ -68,10 +73,13 @@ struct Particles {
 };
 
 // Visit every state field (the fields sorted, compacted and saved in checkpoints), in one fixed
-// order (the lagged SPS stress only where it is kept); works on const and non-const particles.
+// order (the background pressure and the lagged SPS stress only where they are kept); works on
+// const and non-const particles.
 template <class P, class F>
 void for_each_state_field(P& p, F&& f) {
-  f(p.pos); f(p.vel); f(p.rho); f(p.mass); f(p.p_background); f(p.kind); f(p.phase);
+  f(p.pos); f(p.vel); f(p.rho); f(p.mass);
+  if (p.background) f(p.p_background);
+  f(p.kind); f(p.phase);
   f(p.layer); f(p.no_slip); f(p.motion); f(p.id); f(p.normal); f(p.wall_dist); f(p.spacing);
   f(p.pos0); f(p.vel0); f(p.rho0);
   if (p.lagged_sps) f(p.sps_lagged);

@@ -118,7 +118,7 @@ void write_checkpoint_to(Sink& out, const Particles& particles, const RunState& 
   for (const auto& f : s.frames) { w.pod(f.time); w.str(f.file); }
   w.str(s.config_fingerprint);
   w.template pod<std::uint64_t>(particles.size());
-  w.template pod<std::uint8_t>(particles.lagged_sps ? 1 : 0);
+  w.template pod<std::uint8_t>((particles.lagged_sps ? 1 : 0) | (particles.background ? 2 : 0));
   for_each_state_field(particles, [&](const auto& v) { w.vec(v); });
   w.finish();
 }
@@ -167,9 +167,10 @@ Checkpoint parse_checkpoint(const std::string& b, const std::string& path) {
   s.config_fingerprint = r.str();
   const auto n = r.pod<std::uint64_t>();
   if (n > body) r.fail("particle count out of range");
-  const auto lagged = r.pod<std::uint8_t>();
-  if (lagged > 1) r.fail("bad lagged-SPS flag");
-  c.particles.lagged_sps = lagged == 1;
+  const auto optional = r.pod<std::uint8_t>();  // which optional state fields follow
+  if (optional > 3) r.fail("bad optional-field flags");
+  c.particles.lagged_sps = (optional & 1) != 0;
+  c.particles.background = (optional & 2) != 0;
   for_each_state_field(c.particles, [&](auto& v) { r.vec(v, n); });
   if (!r.done()) r.fail("trailing bytes");
   // Derived fields are recomputed by the solver; give them their size.

@@ -15,7 +15,8 @@
 
 namespace sedsph {
 
-// 2: the lagged SPS stress is a state field; 3: saved only by the cases that use it (a flag)
+// 2: the lagged SPS stress is a state field; 3: it and the background pressure saved only by
+// the cases that use them (flags)
 inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 // Everything besides the particles that a run needs to continue exactly.

@@ -143,7 +143,7 @@ struct GradientPass {
     out.shear_rate[i] = shear;
     if (ph.sediment) {
       // p' of MODEL.md §5: the total pressure (dry) or the part above the pore-water background
-      const double p_eff = ph.yield_total ? out.press[i] : out.press[i] - p.p_background[i];
+      const double p_eff = ph.yield_total ? out.press[i] : out.press[i] - p.background_pressure(i);
       const double ty = rheology::mohr_coulomb(p_eff, ph.sin_phi, ph.cos_phi, ph.cohesion) + ph.tau_y;
       out.tau_y[i] = ty;
       const double eta = rheology::hbp_viscosity(shear, ty, ph.hbp);
@@ -564,7 +564,7 @@ void Simulation::compute_rates(double /*t*/) {
 #pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
   for (std::size_t i = 0; i < n; ++i) {
     const bool active = p.kind[i] == Kind::Fluid || cfg_.boundary == BoundaryMethod::Dynamic;
-    p.press[i] = active ? eos_[p.phase[i]].pressure(p.rho[i], p.p_background[i]) : 0.0;
+    p.press[i] = active ? eos_[p.phase[i]].pressure(p.rho[i], p.background_pressure(i)) : 0.0;
     if (p.kind[i] == Kind::Boundary && cfg_.boundary == BoundaryMethod::Dynamic)
       p.press[i] = std::max(p.press[i], 0.0);  // DBC walls push, never pull
     const double inv_rho = 1.0 / p.rho[i];

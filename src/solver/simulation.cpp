@@ -73,6 +73,7 @@ void Simulation::init(bool fresh) {
   need_gradient_ = (cfg_.sps && !fused_sps_) || any_sediment;
   p_.keep_rheology_fields(cfg_.sps || any_sediment);
   p_.keep_lagged_sps(fused_sps_);
+  p_.keep_background(any_sediment);  // (only sediment particles get one: src/solver/setup.cpp)
   if (fresh)
     for (std::size_t i = 0; i < p_.size(); ++i) initial_fluid_ += p_.is_fluid(i);
   remove_escaped();

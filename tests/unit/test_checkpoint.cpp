@@ -56,24 +56,38 @@ TEST(Checkpoint, RoundTripIsExact) {
   EXPECT_EQ(checkpoint_bytes(c.particles, c.state), b);  // and back to the same bytes
 }
 
-// The lagged SPS stress is saved with the cases that keep it, and left out (its memory freed)
-// by the others: both round trips restore the flag and the field.
-TEST(Checkpoint, LaggedSpsStressSavedOnlyWhereKept) {
+// The optional state fields (the lagged SPS stress, the background pressure) are saved with the
+// cases that keep them, and left out (their memory freed) by the others: both round trips restore
+// the flags and the fields.
+TEST(Checkpoint, OptionalFieldsSavedOnlyWhereKept) {
   Particles with = sample(20);
-  for (std::size_t i = 0; i < with.size(); ++i) with.sps_lagged[i] = {1.0 * i, -2.0, 3e-9 * i};
+  for (std::size_t i = 0; i < with.size(); ++i) {
+    with.sps_lagged[i] = {1.0 * i, -2.0, 3e-9 * i};
+    with.p_background[i] = 9.81 * i;
+  }
   const Checkpoint a = parse_checkpoint(checkpoint_bytes(with, state()), "mem");
   ASSERT_TRUE(a.particles.lagged_sps);
   ASSERT_EQ(a.particles.sps_lagged.size(), with.size());
-  for (std::size_t i = 0; i < with.size(); ++i) EXPECT_EQ(a.particles.sps_lagged[i].zz, with.sps_lagged[i].zz);
+  ASSERT_TRUE(a.particles.background);
+  for (std::size_t i = 0; i < with.size(); ++i) {
+    EXPECT_EQ(a.particles.sps_lagged[i].zz, with.sps_lagged[i].zz);
+    EXPECT_EQ(a.particles.background_pressure(i), with.p_background[i]);
+  }
 
   Particles without = sample(20);
   without.keep_lagged_sps(false);
+  without.keep_background(false);
   EXPECT_EQ(without.sps_lagged.capacity(), 0u);
+  EXPECT_EQ(without.p_background.capacity(), 0u);
+  EXPECT_EQ(without.background_pressure(7), 0.0);
   const std::string bytes = checkpoint_bytes(without, state());
-  EXPECT_EQ(checkpoint_bytes(with, state()).size(), bytes.size() + 8 + 20 * sizeof(SymTensor));  // its length and data
+  // each left-out field: its length and its data
+  EXPECT_EQ(checkpoint_bytes(with, state()).size(), bytes.size() + 2 * 8 + 20 * (sizeof(SymTensor) + sizeof(double)));
   const Checkpoint b = parse_checkpoint(bytes, "mem");
   EXPECT_FALSE(b.particles.lagged_sps);
+  EXPECT_FALSE(b.particles.background);
   EXPECT_TRUE(b.particles.sps_lagged.empty());
+  EXPECT_TRUE(b.particles.p_background.empty());
   EXPECT_EQ(b.particles.size(), without.size());
   EXPECT_EQ(b.particles.pos0[3][0], 5.0);  // the fields after the flag are read in their places
 }
