@@ -30,13 +30,15 @@ void compact_field(std::vector<T>& v, const std::vector<std::uint8_t>& flag) {
 
 void Particles::resize(std::size_t n) {
   for_each_state_field(*this, [n](auto& v) { v.resize(n); });
-  press.resize(n); acc.resize(n); drho.resize(n); xsph.resize(n); eta.resize(n);
+  press.resize(n); acc.resize(n); drho.resize(n); eta.resize(n);
+  if (position_correction) xsph.resize(n);
   if (rheology_fields) { shear_rate.resize(n); tau_y.resize(n); conc.resize(n); sps.resize(n); }
 }
 
 void Particles::reserve(std::size_t n) {
   for_each_state_field(*this, [n](auto& v) { v.reserve(n); });
-  press.reserve(n); acc.reserve(n); drho.reserve(n); xsph.reserve(n); eta.reserve(n);
+  press.reserve(n); acc.reserve(n); drho.reserve(n); eta.reserve(n);
+  if (position_correction) xsph.reserve(n);
   if (rheology_fields) { shear_rate.reserve(n); tau_y.reserve(n); conc.reserve(n); sps.reserve(n); }
 }
 
@@ -66,6 +68,12 @@ void Particles::keep_background(bool keep) {
   background = keep;
   if (keep) p_background.resize(size());
   else std::vector<double>().swap(p_background);
+}
+
+void Particles::keep_position_correction(bool keep) {
+  position_correction = keep;
+  if (keep) xsph.resize(size());
+  else std::vector<Vec>().swap(xsph);
 }
 
 void Particles::push(const Vec& x, const Vec& u, double rho_, double m, Kind k, std::uint8_t ph) {

@@ -38,7 +38,8 @@ struct Particles {
   std::vector<double> press;           // from the EOS
   std::vector<Vec> acc;                // du/dt
   std::vector<double> drho;            // drho/dt
-  std::vector<Vec> xsph;               // XSPH velocity correction
+  std::vector<Vec> xsph;               // the position update's correction (XSPH, shifting): sized
+                                       // only while position_correction (a case with either)
   std::vector<double> eta;             // effective dynamic viscosity (Pa s)
   // The velocity-gradient fields: sized only while rheology_fields (a case with SPS or a sediment
   // phase); empty otherwise (their values would all be 0: the outputs write 0).
@@ -47,6 +48,7 @@ struct Particles {
   std::vector<double> conc;            // sediment concentration C (P-21)
   std::vector<SymTensor> sps;          // SPS stress / rho (MODEL.md §4)
   bool rheology_fields = true;
+  bool position_correction = true;
 
   std::size_t size() const { return pos.size(); }
   bool is_fluid(std::size_t i) const { return kind[i] == Kind::Fluid; }
@@ -63,6 +65,9 @@ struct Particles {
   void keep_lagged_sps(bool keep);
   // ... the background pressures (dropped only where all are 0: water-only cases)
   void keep_background(bool keep);
+  // ... the position correction (zero for every particle without it)
+  void keep_position_correction(bool keep);
+  Vec correction(std::size_t i) const { return position_correction ? xsph[i] : Vec{}; }
   double background_pressure(std::size_t i) const { return background ? p_background[i] : 0.0; }
   // Append one particle (state only; derived fields are sized by resize()).
   void push(const Vec& x, const Vec& u, double rho_, double m, Kind k, std::uint8_t ph);

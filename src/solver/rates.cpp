@@ -514,12 +514,13 @@ struct ForcePass {
     }
     if (phases[p.phase[i]].frozen) {
       out.acc[i] = Vec{};
-      out.xsph[i] = Vec{};
+      if (out.position_correction) out.xsph[i] = Vec{};
       return;
     }
     out.acc[i] = a.a + cfg.gravity + cfg.body_force;
     // the position update's correction: XSPH, and the shifting velocity -A h |u_i| grad C_i, so
     // that the step displaces the particle by -A h |u_i| dt grad C_i (Lind et al. 2012)
+    if (!out.position_correction) return;
     out.xsph[i] = a.xsph * cfg.xsph;
     // (not at a free surface, where div r falls below kDim - 0.5, as Lee et al. 2008 detect it:
     // there the shift would push the particle out of the fluid)

@@ -73,6 +73,7 @@ void Simulation::init(bool fresh) {
   need_gradient_ = (cfg_.sps && !fused_sps_) || any_sediment;
   p_.keep_rheology_fields(cfg_.sps || any_sediment);
   p_.keep_lagged_sps(fused_sps_);
+  p_.keep_position_correction(cfg_.xsph > 0 || cfg_.shifting > 0);
   p_.keep_background(any_sediment);  // (only sediment particles get one: src/solver/setup.cpp)
   if (fresh)
     for (std::size_t i = 0; i < p_.size(); ++i) initial_fluid_ += p_.is_fluid(i);
@@ -149,7 +150,7 @@ double Simulation::step() {
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] == Kind::Fluid) {
       p.rho[i] = p.rho0[i] + 0.5 * dt * p.drho[i];
-      p.pos[i] = p.pos0[i] + (p.vel0[i] + p.xsph[i]) * (0.5 * dt);
+      p.pos[i] = p.pos0[i] + (p.vel0[i] + p.correction(i)) * (0.5 * dt);
       neighbours_.wrap(p.pos[i]);
     } else if (dbc) {
       p.rho[i] = std::max(p.rho0[i] + 0.5 * dt * p.drho[i], eos_[p.phase[i]].rho0);
@@ -172,7 +173,7 @@ double Simulation::step() {
 #pragma omp parallel for schedule(static) if (n1 >= kParallelLoopMin)
   for (std::size_t i = 0; i < n1; ++i) {
     if (p.kind[i] == Kind::Fluid) {
-      p.pos[i] = p.pos0[i] + (p.vel0[i] + p.vel[i]) * (0.5 * dt) + p.xsph[i] * dt;
+      p.pos[i] = p.pos0[i] + (p.vel0[i] + p.vel[i]) * (0.5 * dt) + p.correction(i) * dt;
       neighbours_.wrap(p.pos[i]);
       const double eps = -p.drho[i] / p.rho[i] * dt;
       p.rho[i] = p.rho0[i] * (2.0 - eps) / (2.0 + eps);
