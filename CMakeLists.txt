@@ -8,9 +8,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 # The instruction set the build targets: "native" is the build machine's own (AVX2, FMA and
-# AVX-512 where it has them: the pair loops vectorise); x86-64-v2 makes a binary that runs on
-# any x86-64 CPU since 2009 (and under valgrind, which does not know AVX-512).
-# -fno-math-errno: nothing reads errno, and sqrt then vectorises.
+# AVX-512 where it has them; the gain is FMA, docs/PERFORMANCE.md); x86-64-v2 makes a binary
+# that runs on any x86-64 CPU since 2009 (and under valgrind, which does not know AVX-512).
+# -fno-math-errno: nothing reads errno, so sqrt is one instruction without an errno branch.
 set(SEDSPH_ARCH "native" CACHE STRING "the -march of the Release build (native, x86-64-v3, x86-64-v2, ...)")
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=${SEDSPH_ARCH} -fno-math-errno -DNDEBUG")
 

@@ -48,32 +48,30 @@ void Particles::shrink_to_fit() {
   shear_rate.shrink_to_fit(); tau_y.shrink_to_fit(); conc.shrink_to_fit(); sps.shrink_to_fit();
 }
 
+namespace {
+// An optional field: sized to n (new entries zero) or dropped with its memory freed.
+template <class... T>
+void keep_or_free(bool keep, std::size_t n, std::vector<T>&... v) {
+  if (keep) (v.resize(n), ...);
+  else (std::vector<T>().swap(v), ...);
+}
+}  // namespace
+
 void Particles::keep_rheology_fields(bool keep) {
   rheology_fields = keep;
-  if (keep) {
-    resize(size());
-  } else {
-    std::vector<double>().swap(shear_rate); std::vector<double>().swap(tau_y);
-    std::vector<double>().swap(conc); std::vector<SymTensor>().swap(sps);
-  }
+  keep_or_free(keep, size(), shear_rate, tau_y, conc, sps);
 }
-
 void Particles::keep_lagged_sps(bool keep) {
   lagged_sps = keep;
-  if (keep) sps_lagged.resize(size());
-  else std::vector<SymTensor>().swap(sps_lagged);
+  keep_or_free(keep, size(), sps_lagged);
 }
-
 void Particles::keep_background(bool keep) {
   background = keep;
-  if (keep) p_background.resize(size());
-  else std::vector<double>().swap(p_background);
+  keep_or_free(keep, size(), p_background);
 }
-
 void Particles::keep_position_correction(bool keep) {
   position_correction = keep;
-  if (keep) xsph.resize(size());
-  else std::vector<Vec>().swap(xsph);
+  keep_or_free(keep, size(), xsph);
 }
 
 void Particles::push(const Vec& x, const Vec& u, double rho_, double m, Kind k, std::uint8_t ph) {

@@ -104,6 +104,9 @@ class Reader {
 std::uint64_t fnv1a64(const char* data, std::size_t n) { return fnv1a64_update(kFnvOffset, data, n); }
 
 namespace {
+// The flags of the optional state fields (format 3), written before the fields.
+constexpr std::uint8_t kLaggedSps = 1, kBackground = 2;
+
 template <class Sink>
 void write_checkpoint_to(Sink& out, const Particles& particles, const RunState& s) {
   Writer<Sink> w(out);
@@ -118,7 +121,7 @@ void write_checkpoint_to(Sink& out, const Particles& particles, const RunState& 
   for (const auto& f : s.frames) { w.pod(f.time); w.str(f.file); }
   w.str(s.config_fingerprint);
   w.template pod<std::uint64_t>(particles.size());
-  w.template pod<std::uint8_t>((particles.lagged_sps ? 1 : 0) | (particles.background ? 2 : 0));
+  w.template pod<std::uint8_t>((particles.lagged_sps ? kLaggedSps : 0) | (particles.background ? kBackground : 0));
   for_each_state_field(particles, [&](const auto& v) { w.vec(v); });
   w.finish();
 }
@@ -168,9 +171,9 @@ Checkpoint parse_checkpoint(const std::string& b, const std::string& path) {
   const auto n = r.pod<std::uint64_t>();
   if (n > body) r.fail("particle count out of range");
   const auto optional = r.pod<std::uint8_t>();  // which optional state fields follow
-  if (optional > 3) r.fail("bad optional-field flags");
-  c.particles.lagged_sps = (optional & 1) != 0;
-  c.particles.background = (optional & 2) != 0;
+  if (optional & ~(kLaggedSps | kBackground)) r.fail("bad optional-field flags");
+  c.particles.lagged_sps = (optional & kLaggedSps) != 0;
+  c.particles.background = (optional & kBackground) != 0;
   for_each_state_field(c.particles, [&](auto& v) { r.vec(v, n); });
   if (!r.done()) r.fail("trailing bytes");
   // Derived fields are recomputed by the solver; give them their size.

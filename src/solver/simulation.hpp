@@ -82,7 +82,7 @@ struct TimeStepBounds {
 struct alignas(64) ForceTotals {
   double sigma = 0;  // largest max_j |u_ij.r_ij|/(r^2+eta^2)
   double courant = -1;  // largest c_i + h sigma_i (sigma_i over the pairs that i sees first)
-  double viscous = -1;  // largest pair kinematic viscosity nu_i (-1: no fluid particle)
+  double viscous = -1;  // largest pair kinematic viscosity nu_i (as sigma_i; -1: no fluid particle)
   std::size_t courant_at = 0, viscous_at = 0;  // the first particle (in index order) with each
   std::uint64_t pairs = 0;  // pairs evaluated, counted from each side that takes part
   void note_courant(double v, std::size_t i) {
