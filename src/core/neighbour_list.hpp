@@ -49,6 +49,10 @@ class NeighbourList {
   // [stripe_starts()[s], stripe_starts()[s+1]); a list entry j of a particle of stripe s lies in
   // stripe s or s + 1.
   const std::vector<std::uint32_t>& stripe_starts() const { return stripe_start_; }
+  // The cells of the build: the particles are in their order (cell_start ranges). While the list
+  // is valid, every pair within the support lies in the 3x3 cells around i's build cell (cells
+  // are support + skin wide, and each particle is within skin/2 of its build position).
+  const NeighbourGrid& grid() const { return grid_; }
   Vec separation(const Vec& xi, const Vec& xj) const { return grid_.separation(xi, xj); }
   void wrap(Vec& x) const { grid_.wrap(x); }
   const Box& domain() const { return grid_.domain(); }

@@ -17,6 +17,19 @@
 // runs each stripe's pairs on a copy of the interaction: its members and i's context are then locals,
 // which the stores to the neighbours' accumulators cannot alias, so the compiler keeps them in
 // registers instead of reloading them after every store.
+// Lanes: an interaction with  static constexpr bool kLanes = true  (and the members below) runs in
+// SIMD lanes where its  bool lanes()  says so at run time and the grid allows it (not periodic): each particle i that lanes_for(i) accepts
+// is swept against the contiguous ranges of particles of its forward cells (the rest of its own
+// cell and the one above it, then the three cells of the next column: the same pairs as its
+// list), kLanes particles j at a time, with no gather or scatter; the others use their lists.
+// It defines  template <class S> AccT  (its accumulator with S = double or Lanes; Acc =
+// AccT<double>),  for_each_field(acc, f)  (f on each of its S members, in a fixed order),
+// a type LaneLocal and  void merge(Local&, const LaneLocal&),  and
+//   LaneMask pair_lanes(const View& view, const Side& si, const LaneNeighbour& nb, AccT<Lanes>& ai,
+//                       LaneLocal& li, AccT<Lanes>& aj)
+// (view: what  lane_view()  returns, taken once per stripe)
+// which adds the lanes' terms (aj starts at zero: the loop adds it to the j's), takes the lanes
+// it leaves to pair_both out of nb.in and returns them; the loop then calls pair_both for each.
 // The pairs come from a NeighbourList that is valid for the positions (without the pairs of two
 // passive particles, if it was built so: the solver's list has no wall-wall pair). The loop visits each pair
 // once (the list is halved) and keeps every particle's accumulator in an array; stripes of cells
@@ -31,6 +44,7 @@
 
 #include <omp.h>
 
+#include "core/lanes.hpp"
 #include "core/neighbour_list.hpp"
 
 namespace sedsph {
@@ -44,6 +58,19 @@ struct Neighbour {
   std::uint32_t j;
   Vec rij;
   double r2, r, F, W;
+  double keep(double x) const { return x; }  // (LaneNeighbour's twin: a single pair is within the support)
+};
+
+// kLanes neighbours j = k, k + 1, ... of one i (lanes from k + count on, and those of in false,
+// are outside the support: their F and W are 0).
+struct LaneNeighbour {
+  std::size_t k;
+  int count;
+  LaneMask in;
+  VecT<kDim, Lanes> rij;
+  Lanes r2, r, F, W;
+  // x in the lanes within the support, 0 in the others
+  [[gnu::always_inline]] Lanes keep(Lanes x) const { stdx::where(!in, x) = 0.0; return x; }
 };
 
 // The same pair seen from j: neighbour i, r_ji = -r_ij.
@@ -51,8 +78,8 @@ inline Neighbour seen_from_j(const Neighbour& nb, std::uint32_t i) { return {i, 
 
 // No kernel: the loop fills only the geometry.
 struct NoKernel {
-  double W(double) const { return 0.0; }
-  double grad_factor(double) const { return 0.0; }
+  template <class S> S W(S) const { return S(0.0); }
+  template <class S> S grad_factor(S) const { return S(0.0); }
 };
 
 namespace detail {
@@ -72,10 +99,24 @@ template <class I, class Acc>
 concept Symmetric = WithContext<I, Acc> || requires(const I& ia, Acc& a, const Neighbour& nb) { ia.pair_both(0u, nb, a, a); };
 }  // namespace detail
 
+namespace detail {
+template <class I>
+constexpr bool has_lanes() {
+  if constexpr (requires { I::kLanes; }) return I::kLanes;
+  else return false;
+}
+}  // namespace detail
+
 template <class Policy, class Kernel, class Interaction>
-void for_each_pair(Policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
+void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
+                         const Interaction& ia);
+
+template <class Policy, class Kernel, class Interaction>
+void for_each_pair(Policy policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
                    const Interaction& ia) {
   if (list.size() != pos.size()) throw std::logic_error("for_each_pair: the neighbour list is stale");
+  if constexpr (detail::has_lanes<Interaction>())
+    if (ia.lanes() && !list.grid().periodic_x()) return for_each_pair_lanes(policy, list, pos, kernel, ia);
   using Acc = decltype(ia.begin(0));
   // One accumulator array per interaction type, kept between calls (no allocation in the step);
   // so the loop must not run two passes of the same type at once.
@@ -169,6 +210,164 @@ void for_each_pair(Policy, const NeighbourList& list, const std::vector<Vec>& po
     for (int s = 1; s < ns; s += 2) sweep_colour(s);
     for (std::uint32_t i = 0; i < n; ++i)
       if (ia.wants(i)) ia.end(i, acc[i]);
+  }
+}
+
+// The lanes mode (see the top of this file). The accumulators are one array per field, so that
+// kLanes consecutive j's are one vector; i's lane sums are added to its own at the end of its
+// sweep. The stripes and their colours are those of the list mode (a column's forward cells lie
+// in it and the next column).
+template <class Policy, class Kernel, class Interaction>
+void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
+                         const Interaction& ia) {
+  using Acc = decltype(ia.begin(0));
+  using LaneAcc = typename Interaction::template AccT<Lanes>;
+  using Local = typename Interaction::Local;
+  using LaneLocal = typename Interaction::LaneLocal;
+  const NeighbourGrid& grid = list.grid();
+  const auto n = static_cast<std::uint32_t>(pos.size());
+  const int nx = grid.cells_x(), nz = grid.cells_z();
+  const std::uint32_t* start = grid.cell_start().data();
+  // one array per field, kept between calls (as the list mode's accumulators)
+  static std::vector<double> store;
+  const int nf = [] { Acc a{}; int c = 0; Interaction::for_each_field(a, [&](double&) { ++c; }); return c; }();
+  if (store.size() < static_cast<std::size_t>(nf) * n) store.resize(static_cast<std::size_t>(nf) * n);
+  double* const base = store.data();
+  auto get = [&](std::uint32_t i) {
+    Acc a{};
+    const double* f = base + i;
+    Interaction::for_each_field(a, [&](double& x) { x = *f; f += n; });
+    return a;
+  };
+  auto put = [&](std::uint32_t i, Acc& a) {
+    double* f = base + i;
+    Interaction::for_each_field(a, [&](double& x) { *f = x; f += n; });
+  };
+  const double support2 = list.support() * list.support();
+  const std::uint32_t* first = list.list_begin().data();
+  const std::uint32_t* last = list.list_end().data();
+  const std::uint32_t* idx = list.indices().data();
+  const Lanes lane([](int l) { return static_cast<double>(l); });
+
+  // i through its list (the particles that lanes_for(i) leaves out: few, the walls)
+  auto by_list = [&](const Interaction& f, std::uint32_t i) {
+    const auto ci = f.context(i);
+    Local li{};
+    Acc ai = get(i);
+    const Vec xi = pos[i];
+    for (std::uint32_t b = first[i], e = last[i]; b < e; ++b) {
+      const std::uint32_t j = idx[b];
+      const Vec rij = list.separation(xi, pos[j]);
+      const double r2 = norm2(rij);
+      if (!(r2 < support2)) continue;
+      const double r = std::sqrt(r2);
+      const Neighbour nb{j, rij, r2, r, kernel.grad_factor(r), kernel.W(r)};
+      Acc aj = get(j);
+      f.pair_both(ci, nb, ai, li, aj);
+      put(j, aj);
+    }
+    f.finish(ci, li);
+    put(i, ai);
+  };
+  // i's forward cells as two contiguous ranges (cells are numbered along columns): the rest of
+  // its cell with the one above, and the three of the next column; view: the interaction's
+  // lane_view()
+  auto by_lanes = [&](const Interaction& f, const auto& view, std::uint32_t i, std::uint32_t end0, std::uint32_t begin1,
+                      std::uint32_t end1) {
+    const std::uint32_t rb[2] = {i + 1, begin1}, re[2] = {end0, end1};
+    thread_local std::vector<Neighbour> left;  // the lanes left to pair_both
+    const auto ci = f.context(i);
+    Local li{};
+    LaneLocal ll{};
+    LaneAcc ai{};
+    Acc ai_rest = get(i);  // i's own, with what its earlier neighbours added, and the left lanes' terms
+    const VecT<kDim, Lanes> xi{{Lanes(pos[i][0]), Lanes(pos[i][1])}};
+    for (int r = 0; r < 2; ++r)
+      for (std::uint32_t k = rb[r]; k < re[r]; k += kLanes) {
+        const int count = static_cast<int>(re[r] - k);
+        LaneNeighbour nb{k, count, {}, xi - load_vec_lanes(pos.data(), k, count), {}, {}, {}, {}};
+        nb.r2 = norm2(nb.rij);
+        nb.in = lane < static_cast<double>(count) && nb.r2 < support2;
+        if (stdx::none_of(nb.in)) continue;
+        nb.r = vsqrt(nb.r2);
+        nb.F = nb.keep(kernel.grad_factor(nb.r));
+        nb.W = detail::needs_kernel_value<Interaction>() ? nb.keep(kernel.W(nb.r)) : Lanes(0.0);
+        LaneAcc aj{};
+        const LaneMask rest = f.pair_lanes(view, ci, nb, ai, ll, aj);  // (nb.in: the lanes it did)
+        double* field = base;
+        Interaction::for_each_field(aj, [&](Lanes& v) { add_lanes(field, k, nb.in, v); field += n; });
+        if (stdx::any_of(rest)) {  // kept for after the sweep: no call inside it (which would
+          alignas(64) double rx[kLanes], rz[kLanes];  // make the compiler keep the lanes in memory)
+          nb.rij[0].copy_to(rx, stdx::vector_aligned);
+          nb.rij[1].copy_to(rz, stdx::vector_aligned);
+          for (int l = 0; l < kLanes; ++l)
+            if (rest[l]) {
+              const Vec rij{{rx[l], rz[l]}};
+              const double r2 = norm2(rij), r = std::sqrt(r2);
+              left.push_back({static_cast<std::uint32_t>(k + static_cast<std::uint32_t>(l)), rij, r2, r, kernel.grad_factor(r), kernel.W(r)});
+            }
+        }
+      }
+    for (const Neighbour& s : left) {
+      Acc aj1 = get(s.j);
+      f.pair_both(ci, s, ai_rest, li, aj1);
+      put(s.j, aj1);
+    }
+    left.clear();
+    double* sums[32];
+    int q = 0;
+    Interaction::for_each_field(ai_rest, [&](double& x) { sums[q++] = &x; });
+    q = 0;
+    Interaction::for_each_field(ai, [&](Lanes& v) { *sums[q++] += hsum(v); });
+    f.merge(li, ll);
+    f.finish(ci, li);
+    put(i, ai_rest);
+  };
+  const int ns = grid.stripes(), per = grid.cells_per_stripe();
+  auto sweep_colour = [&](int s) {
+    Interaction local = ia;
+    if constexpr (requires { local.bind_thread(0); }) local.bind_thread(omp_get_thread_num());
+    const auto view = local.lane_view();
+    for (int c = s * per; c < (s + 1) * per; ++c) {
+      const int cx = grid.cell_x(c), cz = grid.cell_z(c);
+      const std::uint32_t end0 = start[c + (cz + 1 < nz ? 2 : 1)];
+      std::uint32_t begin1 = 0, end1 = 0;
+      if (cx + 1 < nx) {
+        begin1 = start[grid.cell_index(cx + 1, std::max(cz - 1, 0))];
+        end1 = start[grid.cell_index(cx + 1, std::min(cz + 1, nz - 1)) + 1];
+      }
+      for (std::uint32_t i = start[c]; i < start[c + 1]; ++i) {
+        if (local.lanes_for(i)) by_lanes(local, view, i, end0, begin1, end1);
+        else by_list(local, i);
+      }
+    }
+  };
+  auto begin_all = [&](std::uint32_t i) {
+    Acc a = ia.wants(i) ? ia.begin(i) : Acc{};
+    put(i, a);
+  };
+  auto end_all = [&](std::uint32_t i) {
+    if (!ia.wants(i)) return;
+    Acc a = get(i);
+    ia.end(i, a);
+  };
+  if constexpr (std::is_same_v<Policy, OpenMPPolicy>) {
+#pragma omp parallel
+    {
+#pragma omp for schedule(static)
+      for (std::uint32_t i = 0; i < n; ++i) begin_all(i);
+#pragma omp for schedule(dynamic, 1)
+      for (int s = 0; s < ns; s += 2) sweep_colour(s);
+#pragma omp for schedule(dynamic, 1)
+      for (int s = 1; s < ns; s += 2) sweep_colour(s);
+#pragma omp for schedule(static)
+      for (std::uint32_t i = 0; i < n; ++i) end_all(i);
+    }
+  } else {
+    for (std::uint32_t i = 0; i < n; ++i) begin_all(i);
+    for (int s = 0; s < ns; s += 2) sweep_colour(s);
+    for (int s = 1; s < ns; s += 2) sweep_colour(s);
+    for (std::uint32_t i = 0; i < n; ++i) end_all(i);
   }
 }
 

@@ -3,6 +3,8 @@
 #pragma once
 #include <cmath>
 
+#include "core/lanes.hpp"
+
 namespace sedsph {
 
 struct TaitEOS {
@@ -39,6 +41,16 @@ struct TaitEOS {
     }
     return density_change_pow_both(dp);
   }
+  // The series for the pair loop's lanes: every lane must be within its range, |dp/B| < 1e-3
+  // (series_range); the loop leaves the others to the scalar function.
+  struct BothLanes { Lanes plus, minus; };
+  [[gnu::always_inline]] BothLanes density_change_both(const Lanes& dp) const {
+    const Lanes e = dp * inv_B;
+    const Lanes e2 = e * e;
+    const Lanes odd = rho0 * e * (kC1 + e2 * kC3), even = rho0 * e2 * (kC2 + e2 * kC4);
+    return {even + odd, even - odd};
+  }
+  [[gnu::always_inline]] LaneMask series_range(const Lanes& dp) const { return stdx::abs(dp * inv_B) < 1e-3; }
   // Beyond the series' range (kept out of the pair loop's inlined code).
   [[gnu::noinline]] Both density_change_pow_both(double dp) const { return {density_change(dp), density_change(-dp)}; }
   // Inverse: the density that gives pressure p above the background.

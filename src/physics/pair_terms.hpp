@@ -1,22 +1,24 @@
 // Pair terms of the momentum and continuity equations, each a pure function of one pair
 // (STYLE.md §2). r_ij = r_i - r_j, u_ij = u_i - u_j, F = (dW/dr)/r so grad_i W_ij = F r_ij.
+// The terms that the pair loop's lanes evaluate take any arithmetic type: double, or SIMD lanes
+// of doubles (core/lanes.hpp), one pair per lane.
 #pragma once
 #include <algorithm>
 #include <cmath>
 
-#include "core/vec.hpp"
+#include "core/lanes.hpp"
 
 namespace sedsph::pair {
 
 // Pressure (P-10): -m_j (P_i/rho_i^2 + P_j/rho_j^2 + R_ij) grad_i W_ij, as a scalar factor of r_ij.
-inline double pressure_factor(double mj, double pi_rho2, double pj_rho2, double R, double F) {
+inline auto pressure_factor(auto mj, auto pi_rho2, auto pj_rho2, auto R, auto F) {
   return -mj * (pi_rho2 + pj_rho2 + R) * F;
 }
 
 // Grenier et al. (2009): -m_j ((P_i + P_j)/(rho_i rho_j) + R_ij) grad_i W_ij, the pressure term
 // whose energy-conjugate is the continuity form rho_i sum V_j u_ij.grad W (stable across a density
 // jump). inv_rho_ij = 1/(rho_i rho_j).
-inline double pressure_factor_grenier(double mj, double Pi, double Pj, double inv_rho_ij, double R, double F) {
+inline auto pressure_factor_grenier(auto mj, auto Pi, auto Pj, auto inv_rho_ij, auto R, auto F) {
   return -mj * ((Pi + Pj) * inv_rho_ij + R) * F;
 }
 
@@ -29,29 +31,28 @@ inline double interface_term(double K, double rho0_a, double rho0_b, double Pi, 
 
 // Morris et al. (1997) laminar viscosity (P-10): m_j 4 nu_ij (r_ij . grad W)/((rho_i+rho_j)(r^2+eta^2)) u_ij,
 // returned as the scalar factor of u_ij. inv_r2e = 1/(r^2 + eta^2), shared by the pair's terms.
-inline double laminar_factor(double mj, double nu_ij, double rhoi, double rhoj, double r2, double F, double inv_r2e) {
+inline auto laminar_factor(auto mj, auto nu_ij, auto rhoi, auto rhoj, auto r2, auto F, auto inv_r2e) {
   return mj * 4.0 * nu_ij * (r2 * F) * inv_r2e / (rhoi + rhoj);
 }
 
 // Monaghan (1992) artificial viscosity: -m_j Pi_ij grad W, Pi_ij = -alpha c_ij mu_ij / rho_ij,
 // mu_ij = h u_ij.r_ij/(r^2 + eta^2), for approaching pairs only; scalar factor of r_ij.
 // Branch-free (min instead of a test): about half the pairs approach, unpredictably.
-inline double artificial_factor(double mj, double alpha, double h, double cij, double rho_ij, double ur, double F,
-                                double inv_r2e) {
-  const double mu = h * std::min(ur, 0.0) * inv_r2e;
+inline auto artificial_factor(auto mj, auto alpha, auto h, auto cij, auto rho_ij, auto ur, auto F, auto inv_r2e) {
+  const auto mu = h * vmin(ur, decltype(ur)(0.0)) * inv_r2e;
   return mj * alpha * cij * mu / rho_ij * F;  // -m_j * (-alpha c mu / rho) * F
 }
 
 // Continuity: Grenier (P-9) rho_i (m_j/rho_j) u_ij.grad W, or classic (P-6) m_j u_ij.grad W.
-inline double continuity_grenier(double rhoi, double mj, double inv_rhoj, double ur, double F) {
+inline auto continuity_grenier(auto rhoi, auto mj, auto inv_rhoj, auto ur, auto F) {
   return rhoi * (mj * inv_rhoj) * ur * F;
 }
-inline double continuity_classic(double mj, double ur, double F) { return mj * ur * F; }
+inline auto continuity_classic(auto mj, auto ur, auto F) { return mj * ur * F; }
 
 // Density diffusion (Molteni & Colagrossi 2009), a Brookshaw Laplacian of rho:
 //   delta h c0 * 2 V_j (rho_i - rho_j) (r_ij.grad W)/(r^2 + eta^2).
 // For the Fourtakas et al. (2019) variant drho_ij is rho_i - rho_j minus its hydrostatic part.
-inline double density_diffusion(double delta_h_c0, double Vj, double drho_ij, double r2, double F, double inv_r2e) {
+inline auto density_diffusion(auto delta_h_c0, auto Vj, auto drho_ij, auto r2, auto F, auto inv_r2e) {
   return delta_h_c0 * Vj * 2.0 * drho_ij * (r2 * F) * inv_r2e;
 }
 

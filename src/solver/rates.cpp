@@ -25,7 +25,9 @@ namespace {
 // Shared by the gradient pass and by the force pass when it carries the lagged SPS stress.
 struct GradientSums { Tensor2 G; SymTensor M, My; double wsum = 0, wsed = 0; std::uint32_t count = 0; };
 // The force pass's share for the lagged SPS stress (water only): the gradient and its moment.
-struct GradientOnlySums { Tensor2 G; SymTensor M; };
+template <class S = double>
+struct GradientOnlySumsT { Tensor2T<S> G; SymTensorT<S> M; };
+using GradientOnlySums = GradientOnlySumsT<>;
 
 // The renormalisation L = M^-1 of a kernel moment M = -sum V_j r_ij (x) grad W (the identity where
 // M is near singular: at free surfaces).
@@ -57,9 +59,7 @@ struct VelocityGradient {
     const Vec& rij = nb.rij;
     const double F = nb.F;
     const double Vj = p.mass[j] / p.rho[j];
-    const Tensor2 g = gradient_term(p.vel[j] - ui, rij, F);
-    add(ai.G, g, Vj); add(aj.G, g, Vi);
-    if (correct) { add_moment(ai.M, rij, F * Vj); add_moment(aj.M, rij, F * Vi); }
+    gradient_terms(Vi, Vj, p.vel[j] - ui, rij, F, ai, aj);
     if constexpr (std::is_same_v<Sums, GradientSums>) {
       if (yield_moment) { add_moment(ai.My, rij, F * Vj); add_moment(aj.My, rij, F * Vi); }
       ++ai.count; ++aj.count;
@@ -68,6 +68,15 @@ struct VelocityGradient {
       if (phases[p.phase[j]].sediment) ai.wsed += W;
       if (phases[p.phase[i]].sediment) aj.wsed += W;
     }
+  }
+  // The gradient's and the moment's terms of a fluid pair for both sides (S = double, or the pair
+  // loop's lanes): du = u_j - u_i.
+  template <class S, class Sums>
+  [[gnu::always_inline]] void gradient_terms(double Vi, const S& Vj, const VecT<kDim, S>& du, const VecT<kDim, S>& rij,
+                                             const S& F, Sums& ai, Sums& aj) const {
+    const Tensor2T<S> g = gradient_term(du, rij, F);
+    add(ai.G, g, Vj); add(aj.G, g, Vi);
+    if (correct) { add_moment(ai.M, rij, F * Vj); add_moment(aj.M, rij, F * Vi); }
   }
   // Fluid i, boundary j: counted; with boundary.wall_shear, no-slip walls shear the fluid: they
   // enter with Morris's extrapolated velocity (and the volume of the viscous sum). Off by
@@ -98,12 +107,15 @@ struct VelocityGradient {
   }
 
   // (u_j - u_i) (x) r_ij F; enters times V.
-  static Tensor2 gradient_term(const Vec& du, const Vec& rij, double F) {
+  template <class S>
+  static Tensor2T<S> gradient_term(const VecT<kDim, S>& du, const VecT<kDim, S>& rij, const S& F) {
     return {du[0] * rij[0] * F, du[0] * rij[1] * F, du[1] * rij[0] * F, du[1] * rij[1] * F};
   }
-  static void add(Tensor2& t, const Tensor2& d, double s) { t.xx += d.xx * s; t.xz += d.xz * s; t.zx += d.zx * s; t.zz += d.zz * s; }
+  template <class S>
+  static void add(Tensor2T<S>& t, const Tensor2T<S>& d, const auto& s) { t.xx += d.xx * s; t.xz += d.xz * s; t.zx += d.zx * s; t.zz += d.zz * s; }
   // a kernel moment's term -r_ij (x) r_ij F V (symmetric), with FV = F V
-  static void add_moment(SymTensor& t, const Vec& rij, double FV) {
+  template <class S>
+  static void add_moment(SymTensorT<S>& t, const VecT<kDim, S>& rij, const S& FV) {
     t.xx -= rij[0] * rij[0] * FV; t.xz -= rij[0] * rij[1] * FV; t.zz -= rij[1] * rij[1] * FV;
   }
 };
@@ -237,6 +249,7 @@ struct ForcePass {
   bool yield_divergence;  // sediment-sediment pairs carry the particles' yield stresses in sps_in
   const SymTensor* yield_L;  // ... through the renormalised kernel gradient, (L_i + L_j)/2 grad W
   double inv_w_dx;        // numerics.shifting: 1 / W(dx), for the tensile term (0: no shifting)
+  bool lanes_on = true;   // the pair loop's lanes where kLanes allows them (Simulation::set_lanes)
   // Copies of the constants that the fluid pair function reads: members by value, so that on the
   // pair loop's copy of the pass they stay in registers (core/pair_loop.hpp).
   bool continuity_grenier = cfg.continuity == ContinuityForm::Grenier;
@@ -290,17 +303,103 @@ struct ForcePass {
     Vec gradc;             // numerics.shifting: the gradient of the particle concentration, with the tensile term
     double divr = 0;       // numerics.shifting: div r = -sum_j V_j r_ij . grad W (kDim inside the fluid)
   };
-  // What the neighbours add to a particle: the array that the pair loop keeps per particle.
-  struct Acc {
-    Vec a; double drho = 0;
-    [[no_unique_address]] std::conditional_t<Xsph, Vec, NoXsph> xsph;
+  // What the neighbours add to a particle: the array that the pair loop keeps per particle
+  // (S = double), or kLanes particles' terms in the pair loop's lanes (S = Lanes).
+  template <class S>
+  struct AccT {
+    VecT<kDim, S> a; S drho = 0;
+    [[no_unique_address]] std::conditional_t<Xsph, VecT<kDim, S>, NoXsph> xsph;
     [[no_unique_address]] std::conditional_t<Extras, ExtraSums, NoExtras> x;
-    [[no_unique_address]] std::conditional_t<FusedSps, GradientOnlySums, NoGradient> grad;
+    [[no_unique_address]] std::conditional_t<FusedSps, GradientOnlySumsT<S>, NoGradient> grad;
   };
+  using Acc = AccT<double>;
   // A particle's time-step data (its pair count, largest sigma and nu) from its own sweep (in
   // registers: core/pair_loop.hpp); what a pair adds to them from j's side goes straight to the
   // thread's maxima (fold), which gives the same maxima as a per-particle sum would.
-  struct Local { double sigma = 0, nu = 0; std::uint32_t pairs = 0; };
+  template <class S>
+  struct LocalT { S sigma = 0; double nu = 0; std::uint32_t pairs = 0; };
+  using Local = LocalT<double>;
+
+  // What the fluid pair function reads of neighbour j, each where a term needs it: from its index
+  // (a pair of the list), or from kLanes consecutive particles (the pair loop's lanes; lanes
+  // beyond the range read 0, and a density of 1 so that no term divides by 0).
+  struct JAt {
+    const ForcePass& f;
+    std::size_t j;
+    double mass() const { return f.p.mass[j]; }
+    double rho() const { return f.p.rho[j]; }
+    double inv_rho() const { return f.in.inv_rho[j]; }
+    double p_rho2() const { return f.in.p_rho2[j]; }
+    double press() const { return f.out.press[j]; }
+    double sound() const { return f.in.sound[j]; }
+    const Vec& vel() const { return f.p.vel[j]; }
+    const SymTensor& sps() const { return f.sps_in[j]; }
+  };
+  // The arrays that the lanes read, as plain pointers: the loop keeps them in a local of its own
+  // (lane_view, once per stripe), which its vector stores cannot alias (a member would be
+  // reloaded after each of them).
+  struct LaneView {
+    const double *mass, *rho, *inv_rho, *p_rho2, *press, *sound;
+    const Vec* vel;
+    const SymTensor* sps;
+    const std::uint8_t* kind;
+  };
+  LaneView lane_view() const {
+    return {p.mass.data(), p.rho.data(), in.inv_rho.data(), in.p_rho2.data(), out.press.data(), in.sound.data(),
+            p.vel.data(), sps_in.data(), reinterpret_cast<const std::uint8_t*>(p.kind.data())};
+  }
+  struct JLanes {
+    const LaneView& v;
+    std::size_t k;
+    int count;
+    Lanes mass() const { return load_lanes(v.mass, k, count); }
+    Lanes rho() const { return load_lanes(v.rho, k, count, 1.0); }
+    Lanes inv_rho() const { return load_lanes(v.inv_rho, k, count); }
+    Lanes p_rho2() const { return load_lanes(v.p_rho2, k, count); }
+    Lanes press() const { return load_lanes(v.press, k, count); }
+    Lanes sound() const { return load_lanes(v.sound, k, count); }
+    VecT<kDim, Lanes> vel() const { return load_vec_lanes(v.vel, k, count); }
+    SymTensorT<Lanes> sps() const { return load_sym_lanes(v.sps, k, count); }
+  };
+
+  // The pair loop's lanes (core/pair_loop.hpp): a one-phase Newtonian pass without the extras,
+  // for its fluid particles; their pairs with walls are left to pair_both.
+  static constexpr bool kLanes = Mix == PhaseMix::OneNewtonian && !Extras;
+  using LaneLocal = LocalT<Lanes>;
+  bool lanes() const { return lanes_on; }
+  bool lanes_for(std::size_t i) const { return p.kind[i] == Kind::Fluid; }
+  template <class A, class Fn>
+  static void for_each_field(A& acc, Fn&& f) {
+    static_assert(!Extras);
+    for (int d = 0; d < kDim; ++d) f(acc.a[d]);
+    f(acc.drho);
+    if constexpr (Xsph)
+      for (int d = 0; d < kDim; ++d) f(acc.xsph[d]);
+    if constexpr (FusedSps) {
+      f(acc.grad.G.xx); f(acc.grad.G.xz); f(acc.grad.G.zx); f(acc.grad.G.zz);
+      f(acc.grad.M.xx); f(acc.grad.M.xz); f(acc.grad.M.zz);
+    }
+  }
+  [[gnu::always_inline]] LaneMask pair_lanes(const LaneView& view, const Side& si, LaneNeighbour& nb, AccT<Lanes>& ai,
+                                              LaneLocal& li, AccT<Lanes>& aj) const {
+    const LaneMask fluid = lanes_equal(view.kind, nb.k, nb.count, static_cast<std::uint8_t>(Kind::Fluid));
+    LaneMask left = nb.in && !fluid;  // the walls, and Fourtakas's pairs beyond the series
+    if (diffusion == DensityDiffusion::Fourtakas)
+      left = left || (nb.in && !eos0.series_range(eos0.rho0 * dot(splat<Lanes>(gravity), nb.rij)));
+    if (stdx::any_of(left)) {
+      nb.in = nb.in && !left;
+      nb.F = nb.keep(nb.F);
+      nb.W = nb.keep(nb.W);
+    }
+    li.pairs += 2 * static_cast<std::uint32_t>(stdx::popcount(nb.in));
+    fluid_terms(si, JLanes{view, nb.k, nb.count}, nb, ai, li, aj);
+    return left;
+  }
+  void merge(Local& l, const LaneLocal& ll) const {
+    l.sigma = std::max(l.sigma, hmax(ll.sigma));
+    l.nu = std::max(l.nu, ll.nu);
+    l.pairs += ll.pairs;
+  }
   void fold(std::size_t k, const Local& l, ForceTotals& t) const {
     t.pairs += l.pairs;
     if (p.kind[k] != Kind::Fluid) return;
@@ -327,11 +426,18 @@ struct ForcePass {
   }
 
   // drho_i/dt's term of neighbour j, from i's density and j's mass and 1/rho
-  double continuity(double rho_i, double m_j, double inv_rho_j, double ur, double F) const {
-    return continuity_grenier ? pair::continuity_grenier(rho_i, m_j, inv_rho_j, ur, F) : pair::continuity_classic(m_j, ur, F);
+  template <class S>
+  S continuity(auto rho_i, auto m_j, auto inv_rho_j, S ur, S F) const {
+    return continuity_grenier ? S(pair::continuity_grenier(rho_i, m_j, inv_rho_j, ur, F)) : S(pair::continuity_classic(m_j, ur, F));
   }
   double continuity(std::size_t i, std::size_t j, double ur, double F) const {
     return continuity(p.rho[i], p.mass[j], in.inv_rho[j], ur, F);
+  }
+  // the fused SPS gradient's terms (FusedSps), from i's volume and velocity and j's
+  template <class S, class J>
+  [[gnu::always_inline]] void gradient_terms_of(const Side& si, const J& jd, const VecT<kDim, S>& ui, const VecT<kDim, S>& rij,
+                                                const S& F, AccT<S>& ai, AccT<S>& aj) const {
+    vg.gradient_terms(si.volume, S(jd.mass() / jd.rho()), jd.vel() - ui, rij, F, ai.grad, aj.grad);
   }
 
   // Each pair once (core/pair_loop.hpp): between fluid particles both sides' terms from the
@@ -348,76 +454,95 @@ struct ForcePass {
     }
   }
 
+
   [[gnu::always_inline]] void fluid_pair(const Side& si, const Neighbour& nb, Acc& ai, Local& li, Acc& aj) const {
-    const std::size_t i = si.i, j = nb.j;
-    const Vec& rij = nb.rij;
-    const double r2 = nb.r2, F = nb.F;
     // The time-step data (pair count, the largest sigma and nu) go to i only: every pair is seen
     // by its i, so the pass's maxima are the same, and j's accumulator is not touched for them.
     li.pairs += 2;
-    if constexpr (FusedSps) vg.fluid_pair(i, si.volume, si.vel, nb, ai.grad, aj.grad);
-    const double mi = si.mass, mj = p.mass[j];
-    const double inv_r2e = 1.0 / (r2 + eta2);
-    const Vec uij = si.vel - p.vel[j];
-    const double ur = dot(uij, rij);  // = u_ji . r_ji
-    const double sig = std::fabs(ur) * inv_r2e;
-    li.sigma = std::max(li.sigma, sig);
+    fluid_terms(si, JAt{*this, nb.j}, nb, ai, li, aj);
+  }
+
+  // A fluid pair's terms for both sides, written once for one pair (S = double) and for the pair
+  // loop's lanes (S = Lanes: one-phase Newtonian passes without the extras, kLanes).
+  template <class S, class J, class N>
+  [[gnu::always_inline]] void fluid_terms(const Side& si, const J& jd, const N& nb, AccT<S>& ai, LocalT<S>& li,
+                                          AccT<S>& aj) const {
+    constexpr bool kOne = std::is_same_v<S, double>;
     constexpr bool kMany = Mix == PhaseMix::Many;
-    const std::uint8_t phi = kMany ? si.phase : 0, phj = kMany ? p.phase[j] : 0;
-    const PhaseData& pi = kMany ? phases[phi] : phase0;
-    const PhaseData& pj = kMany ? phases[phj] : phase0;
-    const double rhoi = si.rho, rhoj = p.rho[j];
-    const double inv_rho_i = si.inv_rho, inv_rho_j = in.inv_rho[j];
-    const double inv_rho_ij = inv_rho_i * inv_rho_j;
-    const bool interface = kMany && phi != phj;
+    static_assert(kOne || kLanes);
+    const std::size_t i = si.i;
+    const VecT<kDim, S>& rij = nb.rij;
+    const S r2 = nb.r2, F = nb.F;
+    const VecT<kDim, S> ui = splat<S>(si.vel);
+    if constexpr (FusedSps) gradient_terms_of(si, jd, ui, rij, F, ai, aj);
+    const double mi = si.mass;
+    const S mj = jd.mass();
+    const S inv_r2e = 1.0 / (r2 + eta2);
+    const VecT<kDim, S> uij = ui - jd.vel();
+    const S ur = dot(uij, rij);  // = u_ji . r_ji
+    const S sig = vabs(ur) * inv_r2e;
+    li.sigma = vmax(li.sigma, nb.keep(sig));
+    const PhaseData& pi = [&]() -> const PhaseData& { if constexpr (kMany) return phases[si.phase]; else return phase0; }();
+    const PhaseData& pj = [&]() -> const PhaseData& { if constexpr (kMany) return phases[p.phase[jd.j]]; else return phase0; }();
+    const double rhoi = si.rho;
+    const S rhoj = jd.rho();
+    const double inv_rho_i = si.inv_rho;
+    const S inv_rho_j = jd.inv_rho();
+    const S inv_rho_ij = inv_rho_i * inv_rho_j;
+    bool interface = false;
+    if constexpr (kMany) interface = si.phase != p.phase[jd.j];
     // pressure (P-10) with the interface term (P-11) between different phases: the factor of
     // r_ij per unit neighbour mass, the same for both sides
-    const double R = interface ? pair::interface_term(interface_k, pi.rho0, pj.rho0, si.press, out.press[j], inv_rho_ij) : 0.0;
-    double fr = pressure_grenier ? pair::pressure_factor_grenier(1.0, si.press, out.press[j], inv_rho_ij, R, F)
-                                 : pair::pressure_factor(1.0, si.p_rho2, in.p_rho2[j], R, F);
+    S R = 0.0;
+    if constexpr (kMany)
+      if (interface) R = pair::interface_term(interface_k, pi.rho0, pj.rho0, si.press, jd.press(), inv_rho_ij);
+    S fr = pressure_grenier ? pair::pressure_factor_grenier(1.0, si.press, jd.press(), inv_rho_ij, R, F)
+                            : pair::pressure_factor(1.0, si.p_rho2, jd.p_rho2(), R, F);
     // pair viscosity (MODEL.md §6); with the implicit update the laminar term is left to
     // Simulation::implicit_viscosity and sets no time-step bound
     double nu_ij;
     if constexpr (Mix == PhaseMix::OneNewtonian) nu_ij = pi.nu;  // = the mean of two equal values
-    else if constexpr (Mix == PhaseMix::OneHBP) nu_ij = sediment_pair_viscosity(out, i, j);
-    else nu_ij = pair_viscosity(phases, out, i, j);
+    else if constexpr (Mix == PhaseMix::OneHBP) nu_ij = sediment_pair_viscosity(out, i, jd.j);
+    else nu_ij = pair_viscosity(phases, out, i, jd.j);
     if (!implicit_viscosity) {
       if (nu_ij > 0) {  // (an inviscid phase, nu = 0, skips the term)
-        const double lam = pair::laminar_factor(1.0, nu_ij, rhoi, rhoj, r2, F, inv_r2e);
+        const S lam = pair::laminar_factor(1.0, nu_ij, rhoi, rhoj, r2, F, inv_r2e);
         ai.a += uij * (mj * lam);
         aj.a -= uij * (mi * lam);  // u_ji = -u_ij
       }
-    } else {
-      store_viscous(i, j, r2, F, inv_r2e, 1.0, ai);
-      store_viscous(j, i, r2, F, inv_r2e, 1.0, aj);
+    } else if constexpr (kOne) {
+      store_viscous(i, jd.j, r2, F, inv_r2e, 1.0, ai);
+      store_viscous(jd.j, i, r2, F, inv_r2e, 1.0, aj);
     }
     li.nu = std::max(li.nu, nu_ij);
     if (alpha > 0) {
-      const double cij = 0.5 * (si.sound + in.sound[j]);
+      const S cij = 0.5 * (si.sound + jd.sound());
       fr += pair::artificial_factor(1.0, alpha, h, cij, 0.5 * (rhoi + rhoj), ur, F, inv_r2e);
     }
-    Vec f = rij * fr;
+    VecT<kDim, S> f = rij * fr;
     // the particles' stresses: SPS between water particles (P-8), the yield stress between
     // sediment particles (numerics.yield_term = "stress_divergence")
     const bool yield_pair = yield_divergence && pi.sediment && pj.sediment;
     if ((sps_on && !pi.sediment && !pj.sediment) || yield_pair) {
       const SymTensor& ti = sps_in[i];
-      const SymTensor& tj = sps_in[j];
-      const double ri = inv_rho_i, rj = inv_rho_j;
-      const SymTensor t{ti.xx * ri + tj.xx * rj, ti.xz * ri + tj.xz * rj, ti.zz * ri + tj.zz * rj};
+      const auto tj = jd.sps();
+      const double ri = inv_rho_i;
+      const S rj = inv_rho_j;
+      const SymTensorT<S> t{ti.xx * ri + tj.xx * rj, ti.xz * ri + tj.xz * rj, ti.zz * ri + tj.zz * rj};
       // the yield stress through the pair's mean renormalisation: symmetric in i and j, so the
       // term stays antisymmetric (momentum exact), and a uniform stress has the exact flux
-      f += t.dot(yield_pair ? mean_renormalised(i, j, rij) : rij) * F;
+      if constexpr (kOne) f += t.dot(yield_pair ? mean_renormalised(i, jd.j, rij) : rij) * F;
+      else f += t.dot(rij) * F;
     }
     ai.a += f * mj;
     aj.a -= f * mi;  // r_ji = -r_ij
     ai.drho += continuity(rhoi, mj, inv_rho_j, ur, F);
     aj.drho += continuity(rhoj, mi, inv_rho_i, ur, F);  // u_ji . r_ji = u_ij . r_ij
     if (diffusion != DensityDiffusion::None && !interface) {
-      double dij = rhoi - rhoj, dji = rhoj - rhoi;
+      S dij = rhoi - rhoj, dji = rhoj - rhoi;
       if (diffusion == DensityDiffusion::Fourtakas) {  // not odd in r_ij: both sides
-        const TaitEOS& e = kMany ? eos[phi] : eos0;
-        const auto hydro = e.density_change_both(e.rho0 * dot(gravity, rij));
+        const TaitEOS& e = kMany ? eos[si.phase] : eos0;
+        const auto hydro = e.density_change_both(nb.keep(e.rho0 * dot(splat<S>(gravity), rij)));
         dij -= hydro.plus;
         dji -= hydro.minus;
       }
@@ -426,7 +551,8 @@ struct ForcePass {
     }
     if constexpr (Extras) {
       if (inv_w_dx > 0) {
-        const Vec g = rij * (F * shift_weight(nb.W));
+        const double W = nb.W;
+        const Vec g = rij * (F * shift_weight(W));
         ai.x.gradc += g * (mj * inv_rho_j);
         aj.x.gradc -= g * (mi * inv_rho_i);  // grad_j W_ji = -grad_i W_ij
         ai.x.divr -= r2 * F * mj * inv_rho_j;
@@ -435,7 +561,7 @@ struct ForcePass {
     }
     if constexpr (Xsph) {
       if (xsph_eps > 0) {
-        const Vec x = uij * (2.0 / (rhoi + rhoj) * nb.W);
+        const VecT<kDim, S> x = uij * (2.0 / (rhoi + rhoj) * nb.W);
         ai.xsph -= x * mj;  // (u_j - u_i) m_j 2 W/(rho_i + rho_j)
         aj.xsph += x * mi;
       }
@@ -632,6 +758,7 @@ void Simulation::compute_rates(double /*t*/) {
                                           extrapolated, implicit, implicit ? &csr_ : nullptr,
                                           fused_sps_ ? p.sps_lagged : p.sps, vg, sps_, !eta_yield_.empty(), yield_L_.data(),
                                           cfg_.shifting > 0 ? 1.0 / kernel.W(cfg_.dx) : 0.0};
+      f.lanes_on = lanes_;
       if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, f);
       else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, f);
     };

@@ -122,6 +122,9 @@ class Simulation {
   Stats stats() const;
   // Use the serial loop policy instead of OpenMP (tests compare the two).
   void set_serial(bool s) { serial_ = s; }
+  // Let the force pass run its fluid pairs in SIMD lanes where it can (the default), or only
+  // through the neighbour lists (tests compare the two; core/pair_loop.hpp).
+  void set_lanes(bool on) { lanes_ = on; }
   // Sort particles by cell and rebuild the neighbour list now (the steps rebuild it only when it
   // is no longer valid for the positions).
   void rebuild_neighbours() { update_neighbours(true); }
@@ -159,6 +162,7 @@ class Simulation {
   DtLimit limit_ = DtLimit::Courant;
   std::size_t escaped_ = 0, initial_fluid_ = 0;
   bool serial_ = false;
+  bool lanes_ = true;
   bool need_gradient_ = false;  // pass 1 runs (SPS of the current evaluation, or sediment)
   bool fused_sps_ = false;      // the force pass sums the gradient for the lagged SPS stress
   TimeStepBounds bounds_;

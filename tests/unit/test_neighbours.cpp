@@ -2,6 +2,8 @@
 // also after the particles have moved, as long as the list says it is valid.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
 #include <omp.h>
 
@@ -130,6 +132,25 @@ Sums kernel_sums(const NeighbourList& list, const std::vector<Vec>& pos, bool br
   else for_each_pair(OpenMPPolicy{}, list, pos, kernel, sums);
   return s;
 }
+
+// One thread's sums equal the brute force's to round-off (sums in another order), and two
+// threads' to the bit.
+void expect_sums(const Sums& one, const Sums& two, const Sums& brute) {
+  double wmax = 0, gmax = 0;
+  for (std::size_t i = 0; i < brute.w.size(); ++i) {
+    wmax = std::max(wmax, brute.w[i]);
+    gmax = std::max(gmax, norm(brute.g[i]));
+  }
+  for (std::size_t i = 0; i < brute.w.size(); ++i) {
+    EXPECT_NEAR(one.w[i], brute.w[i], 1e-12 * wmax) << "particle " << i;
+    EXPECT_NEAR(one.g[i][0], brute.g[i][0], 1e-12 * gmax) << "particle " << i;
+    EXPECT_NEAR(one.g[i][1], brute.g[i][1], 1e-12 * gmax) << "particle " << i;
+    EXPECT_EQ(one.w[i], two.w[i]);
+    EXPECT_EQ(one.g[i][0], two.g[i][0]);
+    EXPECT_EQ(one.g[i][1], two.g[i][1]);
+  }
+  EXPECT_GT(wmax, 100.0);  // not vacuous: the sums have many terms of size ~ 1/h^2
+}
 }  // namespace
 
 // The symmetric path (pair_both) against the brute force, and the same bits on 1 and 2 threads:
@@ -154,21 +175,85 @@ TEST(NeighbourList, SymmetricInteractionEqualsBruteForceAndIgnoresThreads) {
       EXPECT_EQ(with_context.g[i][0], two.g[i][0]);
       EXPECT_EQ(brute_context.w[i], brute.w[i]);
     }
-    double wmax = 0, gmax = 0;
-    for (std::size_t i = 0; i < pos.size(); ++i) {
-      wmax = std::max(wmax, brute.w[i]);
-      gmax = std::max(gmax, norm(brute.g[i]));
-    }
-    for (std::size_t i = 0; i < pos.size(); ++i) {  // round-off of sums in another order
-      EXPECT_NEAR(one.w[i], brute.w[i], 1e-12 * wmax) << "particle " << i;
-      EXPECT_NEAR(one.g[i][0], brute.g[i][0], 1e-12 * gmax) << "particle " << i;
-      EXPECT_NEAR(one.g[i][1], brute.g[i][1], 1e-12 * gmax) << "particle " << i;
-      EXPECT_EQ(one.w[i], two.w[i]);
-      EXPECT_EQ(one.g[i][0], two.g[i][0]);
-      EXPECT_EQ(one.g[i][1], two.g[i][1]);
-    }
-    EXPECT_GT(wmax, 100.0);  // not vacuous: the sums have many terms of size ~ 1/h^2
+    expect_sums(one, two, brute);
   }
+}
+
+namespace {
+// KernelSums in the pair loop's lanes mode (core/pair_loop.hpp): every seventh particle goes
+// through its list (lanes_for) and the lanes of every fifth j are left to pair_both, so that all
+// three routes take part. lanes_calls counts the blocks that the lanes computed.
+struct LaneSums {
+  const std::vector<Vec>& pos;
+  std::vector<double>& w;
+  std::vector<Vec>& g;
+  long* lanes_calls;
+  static constexpr bool kLanes = true;
+  template <class S>
+  struct AccT { S w = 0; VecT<kDim, S> g; };
+  using Acc = AccT<double>;
+  struct Side { std::size_t i; double x; };
+  struct Local {};
+  using LaneLocal = Local;
+  bool lanes() const { return true; }
+  bool lanes_for(std::size_t i) const { return i % 7 != 3; }
+  bool wants(std::size_t) const { return true; }
+  Acc begin(std::size_t) const { return {}; }
+  Side context(std::size_t i) const { return {i, pos[i][0]}; }
+  template <class A, class F>
+  static void for_each_field(A& a, F&& f) { f(a.w); f(a.g[0]); f(a.g[1]); }
+  const Vec* lane_view() const { return pos.data(); }
+  void pair_both(const Side& si, const Neighbour& nb, Acc& ai, Local&, Acc& aj) const {
+    ai.w += nb.W * pos[nb.j][0]; aj.w += nb.W * si.x;
+    ai.g += nb.rij * nb.F; aj.g -= nb.rij * nb.F;
+  }
+  void finish(const Side&, const Local&) const {}
+  void merge(Local&, const LaneLocal&) const {}
+  LaneMask pair_lanes(const Vec* view, const Side& si, LaneNeighbour& nb, AccT<Lanes>& ai, LaneLocal&, AccT<Lanes>& aj) const {
+    ++*lanes_calls;  // (one thread: the test counts on 1 thread only)
+    const LaneMask left = nb.in && Lanes([&](int l) { return static_cast<double>((nb.k + static_cast<std::size_t>(l)) % 5); }) == 0.0;
+    nb.in = nb.in && !left;
+    nb.F = nb.keep(nb.F);
+    nb.W = nb.keep(nb.W);
+    const Lanes xj = load_vec_lanes(view, nb.k, nb.count)[0];
+    ai.w += nb.W * xj; aj.w += nb.W * si.x;
+    ai.g += nb.rij * nb.F; aj.g -= nb.rij * nb.F;
+    return left;
+  }
+  void end(std::size_t i, Acc& a) const { w[i] = a.w; g[i] = a.g; }
+};
+}  // namespace
+
+// The lanes mode visits the pairs of the brute force, also after the particles have moved within
+// the list's validity (the cells of the build still hold every pair), and gives the same bits on
+// 1 and 2 threads.
+TEST(NeighbourList, LanesModeEqualsBruteForceAndIgnoresThreads) {
+  auto pos = random_set(11);
+  NeighbourList list(kBox, 0.05, 0.005, false);
+  sort_and_build(list, pos, true);
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (auto& x : pos) {  // |displacement| < skin/2
+    const double a = std::numbers::pi * u(rng), d = 0.49 * 0.005 * std::fabs(u(rng));
+    x += Vec{{d * std::cos(a), d * std::sin(a)}};
+    x[0] = std::clamp(x[0], 0.0, 1.0);
+    x[1] = std::clamp(x[1], 0.0, 0.5);
+  }
+  ASSERT_TRUE(list.valid(pos));
+  const CubicSplineKernel kernel(0.025);
+  const Sums brute = kernel_sums(list, pos, true);
+  auto lanes = [&](int threads, long* calls) {
+    Sums s{std::vector<double>(pos.size()), std::vector<Vec>(pos.size())};
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    for_each_pair(OpenMPPolicy{}, list, pos, kernel, LaneSums{pos, s.w, s.g, calls});
+    omp_set_num_threads(before);
+    return s;
+  };
+  long calls = 0, calls2 = 0;
+  const Sums one = lanes(1, &calls), two = lanes(2, &calls2);
+  EXPECT_GT(calls, 1000);  // the lanes did run
+  expect_sums(one, two, brute);
 }
 
 // With passive particles (walls), their pairs with each other are left out, no other pair.

@@ -320,3 +320,87 @@ TEST(Operators, ConcentrationIsZeroInWaterOneInSedimentBetweenAtInterface) {
   }
   EXPECT_GT(interface, 10);
 }
+
+namespace {
+// A water block on the floor of a walled tank (walls close enough to reach the fluid), with the
+// boundary and numerical options given.
+Config tank(const std::string& boundary, const std::string& numerics) {
+  return parse_case(R"(
+[run]
+end_time = 1.0
+output_interval = 0.1
+[domain]
+min = [-0.1, -0.1]
+max = [0.7, 0.7]
+[numerics]
+dx = 0.02
+sound_speed = 10.0
+)" + numerics + R"(
+[boundary]
+)" + boundary + R"(
+[[phase]]
+name = "water"
+rho0 = 1000.0
+nu = 1e-3
+[[fluid]]
+phase = "water"
+min = [0.01, 0.01]
+max = [0.31, 0.41]
+[[wall]]
+points = [[0.0, 0.6], [0.0, 0.0], [0.6, 0.0], [0.6, 0.6]]
+layers = 2
+)", "tank.toml");
+}
+
+// The force pass in the pair loop's SIMD lanes against the same pass through the neighbour
+// lists: the same terms, summed in another order (core/pair_loop.hpp).
+void check_lanes_equal_lists(const Config& cfg) {
+  Simulation lanes(cfg);
+  perturb(lanes, 7);
+  Simulation lists = lanes;
+  lists.set_lanes(false);
+  for (int step = 0; step < 2; ++step) {  // the first evaluation, then one after a step (lagged SPS)
+    lanes.compute_rates(0.0);
+    lists.compute_rates(0.0);
+    const Particles& a = lanes.particles();
+    const Particles& b = lists.particles();
+    double amax = 0, dmax = 0, xmax = 0, smax = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      amax = std::max(amax, norm(b.acc[i]));
+      dmax = std::max(dmax, std::fabs(b.drho[i]));
+      if (b.position_correction) xmax = std::max(xmax, norm(b.xsph[i]));
+      if (b.rheology_fields) smax = std::max(smax, std::fabs(b.sps[i].xz));
+    }
+    ASSERT_GT(amax, 1.0);
+    ASSERT_GT(dmax, 1.0);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a.id[i], b.id[i]);
+      EXPECT_NEAR(a.acc[i][0], b.acc[i][0], 1e-12 * amax) << "particle " << i;
+      EXPECT_NEAR(a.acc[i][1], b.acc[i][1], 1e-12 * amax) << "particle " << i;
+      EXPECT_NEAR(a.drho[i], b.drho[i], 1e-12 * dmax) << "particle " << i;
+      if (b.position_correction) {
+        EXPECT_NEAR(a.xsph[i][0], b.xsph[i][0], 1e-12 * xmax);
+        EXPECT_NEAR(a.xsph[i][1], b.xsph[i][1], 1e-12 * xmax);
+      }
+      if (b.rheology_fields) EXPECT_NEAR(a.sps[i].xz, b.sps[i].xz, 1e-12 * smax + 1e-300);
+    }
+    lanes.step();
+    lists.step();
+    EXPECT_NEAR(lanes.dt(), lists.dt(), 1e-12 * lists.dt());
+  }
+}
+}  // namespace
+
+// DualSPHysics's options: dynamic walls, artificial viscosity, Fourtakas diffusion, Wendland.
+TEST(Operators, LanesEqualListsWithDynamicWalls) {
+  check_lanes_equal_lists(tank("method = \"dynamic\"",
+                               "kernel = \"wendland_c2\"\nartificial_viscosity = 0.02\ndensity_diffusion = \"fourtakas\""));
+}
+// SPHysics2D's: repulsive walls, cubic spline, lagged SPS stress, XSPH.
+TEST(Operators, LanesEqualListsWithRepulsiveWallsSpsAndXsph) {
+  check_lanes_equal_lists(tank("method = \"repulsive\"", "sps = true\nsps_stress = \"lagged\"\nxsph = 0.5"));
+}
+// The paper's water: Grenier continuity and pressure, current SPS stress (a gradient pass).
+TEST(Operators, LanesEqualListsWithGrenierForms) {
+  check_lanes_equal_lists(tank("method = \"repulsive\"", "sps = true\ncontinuity = \"grenier\"\npressure_gradient = \"grenier\""));
+}
