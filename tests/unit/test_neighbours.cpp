@@ -182,7 +182,7 @@ TEST(NeighbourList, SymmetricInteractionEqualsBruteForceAndIgnoresThreads) {
 namespace {
 // KernelSums in the pair loop's lanes mode (core/pair_loop.hpp): every seventh particle goes
 // through its list (lanes_for) and the lanes of every fifth j are left to pair_both, so that all
-// three routes take part. lanes_calls counts the blocks that the lanes computed.
+// three routes take part. lanes_calls (if set) counts the blocks that the lanes computed.
 struct LaneSums {
   const std::vector<Vec>& pos;
   std::vector<double>& w;
@@ -210,7 +210,7 @@ struct LaneSums {
   void finish(const Side&, const Local&) const {}
   void merge(Local&, const LaneLocal&) const {}
   LaneMask pair_lanes(const Vec* view, const Side& si, LaneNeighbour& nb, AccT<Lanes>& ai, LaneLocal&, AccT<Lanes>& aj) const {
-    ++*lanes_calls;  // (one thread: the test counts on 1 thread only)
+    if (lanes_calls) ++*lanes_calls;  // (counted on 1 thread only)
     const LaneMask left = nb.in && Lanes([&](int l) { return static_cast<double>((nb.k + static_cast<std::size_t>(l)) % 5); }) == 0.0;
     nb.in = nb.in && !left;
     nb.F = nb.keep(nb.F);
@@ -250,8 +250,8 @@ TEST(NeighbourList, LanesModeEqualsBruteForceAndIgnoresThreads) {
     omp_set_num_threads(before);
     return s;
   };
-  long calls = 0, calls2 = 0;
-  const Sums one = lanes(1, &calls), two = lanes(2, &calls2);
+  long calls = 0;
+  const Sums one = lanes(1, &calls), two = lanes(2, nullptr);
   EXPECT_GT(calls, 1000);  // the lanes did run
   expect_sums(one, two, brute);
 }
