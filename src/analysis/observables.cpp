@@ -1,5 +1,6 @@
 #include "analysis/observables.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -8,24 +9,46 @@
 namespace sedsph {
 
 namespace {
-// 16-bit counts (saturating): a particle has at most a few hundred neighbours, and the pair
-// loop keeps its accumulator array between calls.
+// Each particle's fluid neighbours, counted from both sides of each pair: through the pair
+// loop's lanes where it can (a lanes-only case builds lists for its walls only), else through the
+// lists. The counts are kept as doubles (exact) and handed out as 16-bit values (saturating).
 struct CountPass {
   const Particles& p;
   std::vector<std::uint16_t>& out;
-  struct Acc { std::uint16_t n = 0; };
+  static constexpr bool kLanes = true;
+  template <class S>
+  struct AccT { S n = 0; };
+  using Acc = AccT<double>;
+  struct Side { std::size_t i; bool fluid; };
+  struct Local {};
+  using LaneLocal = Local;
+  bool lanes() const { return true; }
+  bool lanes_for(std::size_t i) const { return p.kind[i] == Kind::Fluid; }
   bool wants(std::size_t) const { return true; }
   Acc begin(std::size_t) const { return {}; }
-  void pair(std::size_t, const Neighbour& nb, Acc& a) const {
-    a.n = static_cast<std::uint16_t>(a.n + (p.kind[nb.j] == Kind::Fluid && a.n < UINT16_MAX));
+  Side context(std::size_t i) const { return {i, p.kind[i] == Kind::Fluid}; }
+  template <class A, class F>
+  static void for_each_field(A& a, F&& f) { f(a.n); }
+  const std::uint8_t* lane_view() const { return reinterpret_cast<const std::uint8_t*>(p.kind.data()); }
+  void pair_both(const Side& si, const Neighbour& nb, Acc& ai, Local&, Acc& aj) const {
+    ai.n += p.kind[nb.j] == Kind::Fluid;
+    aj.n += si.fluid;
   }
-  void end(std::size_t i, Acc& a) const { out[i] = a.n; }
+  void finish(const Side&, const Local&) const {}
+  void merge(Local&, const LaneLocal&) const {}
+  LaneMask pair_lanes(const std::uint8_t* kind, const Side& si, LaneNeighbour& nb, AccT<Lanes>& ai, LaneLocal&,
+                      AccT<Lanes>& aj) const {
+    stdx::where(nb.in && lanes_equal(kind, nb.k, nb.count, static_cast<std::uint8_t>(Kind::Fluid)), ai.n) += 1.0;
+    if (si.fluid) stdx::where(nb.in, aj.n) += 1.0;
+    return LaneMask(false);
+  }
+  void end(std::size_t i, Acc& a) const { out[i] = static_cast<std::uint16_t>(std::min(a.n, 65535.0)); }
 };
 }  // namespace
 
 std::vector<std::uint16_t> fluid_neighbour_counts(const Simulation& sim) {
   std::vector<std::uint16_t> out(sim.particles().size(), 0);
-  for_each_pair(OpenMPPolicy{}, sim.neighbours(), sim.particles().pos, CountPass{sim.particles(), out});
+  for_each_pair(OpenMPPolicy{}, sim.neighbours(), sim.particles().pos, NoKernel{}, CountPass{sim.particles(), out});
   return out;
 }
 

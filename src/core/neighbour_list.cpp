@@ -49,16 +49,22 @@ int forward_cells(const NeighbourGrid& grid, int c, int cells[9]) {
 constexpr int kCellsPerChunk = 16;  // the sweep's unit of work
 }  // namespace
 
-void NeighbourList::build(const std::vector<Vec>& pos, bool parallel, const std::vector<std::uint8_t>* passive) {
+void NeighbourList::build(const std::vector<Vec>& pos, bool parallel, const std::vector<std::uint8_t>* passive,
+                          const std::vector<std::uint8_t>* listed) {
   const auto& order = grid_.build(pos);
   for (std::size_t k = 0; k < pos.size(); ++k)
     if (order[k] != k) throw std::logic_error("NeighbourList::build: the positions are not sorted by cell (sort_order)");
-  build_lists(pos, parallel, passive);
+  build_lists(pos, parallel, passive, listed);
 }
 
-void NeighbourList::build_lists(const std::vector<Vec>& pos, bool parallel, const std::vector<std::uint8_t>* passive) {
+void NeighbourList::build_lists(const std::vector<Vec>& pos, bool parallel, const std::vector<std::uint8_t>* passive,
+                                const std::vector<std::uint8_t>* listed) {
   const std::size_t n = pos.size();
   if (passive && passive->size() != n) throw std::logic_error("NeighbourList::build: passive flags of another size");
+  if (listed && listed->size() != n) throw std::logic_error("NeighbourList::build: listed flags of another size");
+  if (listed) listed_ = *listed;
+  else std::vector<std::uint8_t>().swap(listed_);
+  const std::uint8_t* lst = listed ? listed_.data() : nullptr;
   // Half list (j > i) in one sweep over chunks of cells: a thread writes a chunk's lists to its
   // small staging buffer, claims that many entries of the shared array and copies them there.
   // Chunks land in the order they finish, so each particle keeps where its list begins and ends;
@@ -94,6 +100,10 @@ void NeighbourList::build_lists(const std::vector<Vec>& pos, bool parallel, cons
           std::size_t candidates = 0;
           for (int r = 0; r < nr; ++r) candidates += start[cells[r] + 1] - start[cells[r]];
           for (std::uint32_t i = start[c]; i < start[c + 1]; ++i) {
+            if (lst && !lst[i]) {  // no list
+              begin_[i] = end_[i] = static_cast<std::uint32_t>(used);
+              continue;
+            }
             if (buf.size() < used + candidates) buf.resize(std::max(used + candidates, buf.size() + buf.size() / 4));
             std::uint32_t* out = buf.data() + used;
             std::size_t m = 0;

@@ -22,8 +22,11 @@ class NeighbourList {
   // The permutation that sorts pos by cell (new i <- old perm[i]); apply it, then build().
   const std::vector<std::uint32_t>& sort_order(const std::vector<Vec>& pos) { return grid_.build(pos); }
   // Lists for these positions, which must be sorted by cell (sort_order applied). Pairs of two
-  // passive particles (walls: no pass needs a wall-wall pair) are left out.
-  void build(const std::vector<Vec>& pos, bool parallel, const std::vector<std::uint8_t>* passive = nullptr);
+  // passive particles (walls: no pass needs a wall-wall pair) are left out. With listed, only the
+  // particles flagged in it get their lists (the others' are empty, and has_list says so): for
+  // passes that sweep the rest in the pair loop's lanes (core/pair_loop.hpp).
+  void build(const std::vector<Vec>& pos, bool parallel, const std::vector<std::uint8_t>* passive = nullptr,
+             const std::vector<std::uint8_t>* listed = nullptr);
   // True while the list is exact for pos: same particles, each within skin/2 of its position
   // at the build (two particles then approach each other by at most the skin).
   bool valid(const std::vector<Vec>& pos) const;
@@ -32,9 +35,9 @@ class NeighbourList {
   // passive is read after apply.
   template <class Apply>
   void sort_and_build(const std::vector<Vec>& pos, Apply&& apply, bool parallel,
-                      const std::vector<std::uint8_t>* passive = nullptr) {
+                      const std::vector<std::uint8_t>* passive = nullptr, const std::vector<std::uint8_t>* listed = nullptr) {
     apply(grid_.build(pos));
-    build_lists(pos, parallel, passive);
+    build_lists(pos, parallel, passive, listed);
   }
 
   std::size_t size() const { return built_at_.size(); }
@@ -45,6 +48,9 @@ class NeighbourList {
   const std::vector<std::uint32_t>& list_end() const { return end_; }
   const std::vector<std::uint32_t>& indices() const { return index_; }
   std::uint32_t longest() const { return longest_; }
+  // Whether every particle has its list (not built with listed), and whether particle i has.
+  bool complete() const { return listed_.empty(); }
+  bool has_list(std::size_t i) const { return listed_.empty() || listed_[i]; }
   // Stripe s (a column of cells, a row with periodic x) holds the particles
   // [stripe_starts()[s], stripe_starts()[s+1]); a list entry j of a particle of stripe s lies in
   // stripe s or s + 1.
@@ -59,12 +65,14 @@ class NeighbourList {
 
  private:
   // The lists for positions sorted by the grid's last binning.
-  void build_lists(const std::vector<Vec>& pos, bool parallel, const std::vector<std::uint8_t>* passive);
+  void build_lists(const std::vector<Vec>& pos, bool parallel, const std::vector<std::uint8_t>* passive,
+                   const std::vector<std::uint8_t>* listed);
 
   NeighbourGrid grid_;  // cells at least support + skin wide
   double support_ = 0, skin_ = 0;
   std::vector<std::uint32_t> begin_, end_, index_;
   std::uint32_t longest_ = 0;
+  std::vector<std::uint8_t> listed_;  // the particles with lists (empty: all)
   std::vector<std::uint32_t> stripe_start_{0, 0};
   // The positions at the build, in single precision (half the memory; valid() allows for the
   // rounding: built_err_ bounds |stored - exact| for every particle).

@@ -117,6 +117,8 @@ void for_each_pair(Policy policy, const NeighbourList& list, const std::vector<V
   if (list.size() != pos.size()) throw std::logic_error("for_each_pair: the neighbour list is stale");
   if constexpr (detail::has_lanes<Interaction>())
     if (ia.lanes() && !list.grid().periodic_x()) return for_each_pair_lanes(policy, list, pos, kernel, ia);
+  if (!list.complete())
+    throw std::logic_error("for_each_pair: a list built for some particles only, and a pass that needs all lists");
   using Acc = decltype(ia.begin(0));
   // One accumulator array per interaction type, kept between calls (no allocation in the step);
   // so the loop must not run two passes of the same type at once.
@@ -248,6 +250,10 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
   const std::uint32_t* last = list.list_end().data();
   const std::uint32_t* idx = list.indices().data();
   const Lanes lane([](int l) { return static_cast<double>(l); });
+  if (!list.complete())  // (checked here: an exception must not leave the parallel region)
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (!ia.lanes_for(i) && !list.has_list(i))
+        throw std::logic_error("for_each_pair: a particle outside the lanes without a list");
 
   // i through its list (the particles that lanes_for(i) leaves out: few, the walls)
   auto by_list = [&](const Interaction& f, std::uint32_t i) {

@@ -71,6 +71,9 @@ void Simulation::init(bool fresh) {
   // each evaluation uses the SPS stress of the one before it.
   fused_sps_ = cfg_.sps && cfg_.sps_stress == SpsStress::Lagged && !any_sediment;
   need_gradient_ = (cfg_.sps && !fused_sps_) || any_sediment;
+  lanes_only_ = cfg_.phases.size() == 1 && !any_sediment && !need_gradient_ && !cfg_.periodic_x &&
+                cfg_.viscous_update != ViscousUpdate::Implicit && cfg_.boundary != BoundaryMethod::Extrapolated &&
+                !(cfg_.shifting > 0);
   p_.keep_rheology_fields(cfg_.sps || any_sediment);
   p_.keep_lagged_sps(fused_sps_);
   p_.keep_position_correction(cfg_.xsph > 0 || cfg_.shifting > 0);
@@ -85,6 +88,11 @@ void Simulation::init(bool fresh) {
   if (fresh) dt_ = next_dt(bounds_, limit_);
 }
 
+void Simulation::set_lanes(bool on) {
+  lanes_ = on;
+  update_neighbours(true);  // (without the lanes every particle needs its list)
+}
+
 void Simulation::update_neighbours(bool force) {
   const auto t0 = std::chrono::steady_clock::now();
   if (force || neighbours_stale_ || !neighbours_.valid(p_.pos)) {
@@ -93,7 +101,8 @@ void Simulation::update_neighbours(bool force) {
       wall_flag_.resize(p_.size());
       for (std::size_t i = 0; i < p_.size(); ++i) wall_flag_[i] = p_.kind[i] == Kind::Boundary;
     };
-    neighbours_.sort_and_build(p_.pos, sort, !serial_, &wall_flag_);
+    // (the walls are both the passive particles and, in a lanes-only case, the listed ones)
+    neighbours_.sort_and_build(p_.pos, sort, !serial_, &wall_flag_, lanes_ && lanes_only_ ? &wall_flag_ : nullptr);
     neighbours_stale_ = false;
     ++timings_.list_builds;
   }

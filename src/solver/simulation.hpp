@@ -124,7 +124,7 @@ class Simulation {
   void set_serial(bool s) { serial_ = s; }
   // Let the force pass run its fluid pairs in SIMD lanes where it can (the default), or only
   // through the neighbour lists (tests compare the two; core/pair_loop.hpp).
-  void set_lanes(bool on) { lanes_ = on; }
+  void set_lanes(bool on);
   // Sort particles by cell and rebuild the neighbour list now (the steps rebuild it only when it
   // is no longer valid for the positions).
   void rebuild_neighbours() { update_neighbours(true); }
@@ -163,6 +163,10 @@ class Simulation {
   std::size_t escaped_ = 0, initial_fluid_ = 0;
   bool serial_ = false;
   bool lanes_ = true;
+  // Every pass of this case runs in the pair loop's lanes (a one-phase Newtonian case without a
+  // gradient pass, the implicit update, shifting, extrapolated walls or periodic x): then only the
+  // wall particles need their neighbour lists.
+  bool lanes_only_ = false;
   bool need_gradient_ = false;  // pass 1 runs (SPS of the current evaluation, or sediment)
   bool fused_sps_ = false;      // the force pass sums the gradient for the lagged SPS stress
   TimeStepBounds bounds_;

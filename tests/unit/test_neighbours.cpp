@@ -231,6 +231,12 @@ TEST(NeighbourList, LanesModeEqualsBruteForceAndIgnoresThreads) {
   auto pos = random_set(11);
   NeighbourList list(kBox, 0.05, 0.005, false);
   sort_and_build(list, pos, true);
+  // and one with lists for the particles outside the lanes only (a lanes-only pass's walls)
+  NeighbourList part = list;
+  std::vector<std::uint8_t> listed(pos.size());
+  for (std::size_t i = 0; i < pos.size(); ++i) listed[i] = i % 7 == 3;
+  part.build(pos, true, nullptr, &listed);
+  ASSERT_FALSE(part.complete());
   std::mt19937 rng(12);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (auto& x : pos) {  // |displacement| < skin/2
@@ -242,18 +248,49 @@ TEST(NeighbourList, LanesModeEqualsBruteForceAndIgnoresThreads) {
   ASSERT_TRUE(list.valid(pos));
   const CubicSplineKernel kernel(0.025);
   const Sums brute = kernel_sums(list, pos, true);
-  auto lanes = [&](int threads, long* calls) {
+  auto lanes = [&](int threads, long* calls, const NeighbourList& with) {
     Sums s{std::vector<double>(pos.size()), std::vector<Vec>(pos.size())};
     const int before = omp_get_max_threads();
     omp_set_num_threads(threads);
-    for_each_pair(OpenMPPolicy{}, list, pos, kernel, LaneSums{pos, s.w, s.g, calls});
+    for_each_pair(OpenMPPolicy{}, with, pos, kernel, LaneSums{pos, s.w, s.g, calls});
     omp_set_num_threads(before);
     return s;
   };
   long calls = 0;
-  const Sums one = lanes(1, &calls), two = lanes(2, nullptr);
+  const Sums one = lanes(1, &calls, list), two = lanes(2, nullptr, list);
   EXPECT_GT(calls, 1000);  // the lanes did run
   expect_sums(one, two, brute);
+  ASSERT_TRUE(part.valid(pos));
+  expect_sums(lanes(1, nullptr, part), lanes(2, nullptr, part), brute);
+}
+
+// A list built for some particles only: those have their full lists, the others none, and a
+// pass that needs every list refuses it.
+TEST(NeighbourList, PartialListsHoldTheListedParticlesOnly) {
+  auto pos = random_set(8);
+  NeighbourList full(kBox, 0.05, 0.005, false);
+  sort_and_build(full, pos, true);
+  NeighbourList part = full;
+  std::vector<std::uint8_t> listed(pos.size());
+  for (std::size_t i = 0; i < pos.size(); ++i) listed[i] = i % 3 == 0;
+  part.build(pos, true, nullptr, &listed);
+  EXPECT_TRUE(full.complete());
+  EXPECT_FALSE(part.complete());
+  std::size_t entries = 0;
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    EXPECT_EQ(part.has_list(i), i % 3 == 0);
+    const auto* f = full.indices().data();
+    const auto* q = part.indices().data();
+    const std::vector<std::uint32_t> a(f + full.list_begin()[i], f + full.list_end()[i]);
+    const std::vector<std::uint32_t> b(q + part.list_begin()[i], q + part.list_end()[i]);
+    if (i % 3 == 0) EXPECT_EQ(a, b) << "particle " << i;
+    else EXPECT_TRUE(b.empty()) << "particle " << i;
+    entries += b.size();
+  }
+  EXPECT_GT(entries, 1000u);
+  const CubicSplineKernel kernel(0.025);
+  Sums s{std::vector<double>(pos.size()), std::vector<Vec>(pos.size())};
+  EXPECT_THROW(for_each_pair(OpenMPPolicy{}, part, pos, kernel, KernelSums<false>{pos, s.w, s.g}), std::logic_error);
 }
 
 // With passive particles (walls), their pairs with each other are left out, no other pair.
