@@ -233,6 +233,8 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
   // one array per field, kept between calls (as the list mode's accumulators)
   static std::vector<double> store;
   const int nf = [] { Acc a{}; int c = 0; Interaction::for_each_field(a, [&](double&) { ++c; }); return c; }();
+  constexpr int kMaxFields = 32;  // (i's sums are gathered through a fixed array of this size)
+  if (nf > kMaxFields) throw std::logic_error("for_each_pair: an accumulator of more than 32 fields in the lanes");
   if (store.size() < static_cast<std::size_t>(nf) * n) store.resize(static_cast<std::size_t>(nf) * n);
   double* const base = store.data();
   auto get = [&](std::uint32_t i) {
@@ -320,7 +322,7 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
       put(s.j, aj1);
     }
     left.clear();
-    double* sums[32];
+    double* sums[kMaxFields];
     int q = 0;
     Interaction::for_each_field(ai_rest, [&](double& x) { sums[q++] = &x; });
     q = 0;
