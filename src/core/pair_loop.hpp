@@ -18,14 +18,15 @@
 // which the stores to the neighbours' accumulators cannot alias, so the compiler keeps them in
 // registers instead of reloading them after every store.
 // Lanes: an interaction with  static constexpr bool kLanes = true  (and the members below) runs in
-// SIMD lanes where its  bool lanes()  says so at run time and the grid allows it (not periodic): each particle i that lanes_for(i) accepts
-// is swept against the contiguous ranges of particles of its forward cells (the rest of its own
-// cell and the one above it, then the three cells of the next column: the same pairs as its
-// list), kLanes particles j at a time, with no gather or scatter; the others use their lists.
+// SIMD lanes where its  bool lanes()  says so at run time and the grid allows it (not periodic):
+// each particle i that lanes_for(i) accepts is swept against the contiguous ranges of particles
+// of its forward cells (the rest of its own cell and the one above it, then the three cells of
+// the next column: the same pairs as its list), kLanes particles j at a time, with no gather or
+// scatter; the others use their lists (which is all a list built for some particles must hold).
 // It defines  template <class S> AccT  (its accumulator with S = double or Lanes; Acc =
 // AccT<double>),  for_each_field(acc, f)  (f on each of its S members, in a fixed order),
 // a type LaneLocal and  void merge(Local&, const LaneLocal&),  and
-//   LaneMask pair_lanes(const View& view, const Side& si, const LaneNeighbour& nb, AccT<Lanes>& ai,
+//   LaneMask pair_lanes(const View& view, const Side& si, LaneNeighbour& nb, AccT<Lanes>& ai,
 //                       LaneLocal& li, AccT<Lanes>& aj)
 // (view: what  lane_view()  returns, taken once per stripe)
 // which adds the lanes' terms (aj starts at zero: the loop adds it to the j's), takes the lanes
