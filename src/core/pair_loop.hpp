@@ -98,9 +98,6 @@ constexpr bool needs_kernel_value() {
 }
 template <class I, class Acc>
 concept Symmetric = WithContext<I, Acc> || requires(const I& ia, Acc& a, const Neighbour& nb) { ia.pair_both(0u, nb, a, a); };
-}  // namespace detail
-
-namespace detail {
 template <class I>
 constexpr bool has_lanes() {
   if constexpr (requires { I::kLanes; }) return I::kLanes;

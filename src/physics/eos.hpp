@@ -31,25 +31,24 @@ struct TaitEOS {
   }
   // density_change(dp) and density_change(-dp) together, from the series' odd and even parts:
   // the symmetric pair loop needs both signs of each pair's hydrostatic difference.
-  struct Both { double plus, minus; };
+  template <class S>
+  struct BothT { S plus, minus; };
+  using Both = BothT<double>;
   [[gnu::always_inline]] Both density_change_both(double dp) const {
-    const double e = dp * inv_B;
-    if (std::fabs(e) < 1e-3) [[likely]] {
-      const double e2 = e * e;
-      const double odd = rho0 * e * (kC1 + e2 * kC3), even = rho0 * e2 * (kC2 + e2 * kC4);
-      return {even + odd, even - odd};
-    }
+    if (std::fabs(dp * inv_B) < 1e-3) [[likely]] return series_both(dp);
     return density_change_pow_both(dp);
   }
-  // The series for the pair loop's lanes: every lane must be within its range, |dp/B| < 1e-3
-  // (series_range); the loop leaves the others to the scalar function.
-  struct BothLanes { Lanes plus, minus; };
-  [[gnu::always_inline]] BothLanes density_change_both(const Lanes& dp) const {
-    const Lanes e = dp * inv_B;
-    const Lanes e2 = e * e;
-    const Lanes odd = rho0 * e * (kC1 + e2 * kC3), even = rho0 * e2 * (kC2 + e2 * kC4);
+  // The series for both signs, for one pair (S = double) or the pair loop's lanes, each of which
+  // must be within its range, |dp/B| < 1e-3 (series_range; the loop leaves the others to the
+  // scalar function).
+  template <class S>
+  [[gnu::always_inline]] BothT<S> series_both(const S& dp) const {
+    const S e = dp * inv_B;
+    const S e2 = e * e;
+    const S odd = rho0 * e * (kC1 + e2 * kC3), even = rho0 * e2 * (kC2 + e2 * kC4);
     return {even + odd, even - odd};
   }
+  [[gnu::always_inline]] BothT<Lanes> density_change_both(const Lanes& dp) const { return series_both(dp); }
   [[gnu::always_inline]] LaneMask series_range(const Lanes& dp) const { return stdx::abs(dp * inv_B) < 1e-3; }
   // Beyond the series' range (kept out of the pair loop's inlined code).
   [[gnu::noinline]] Both density_change_pow_both(double dp) const { return {density_change(dp), density_change(-dp)}; }

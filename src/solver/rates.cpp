@@ -433,12 +433,6 @@ struct ForcePass {
   double continuity(std::size_t i, std::size_t j, double ur, double F) const {
     return continuity(p.rho[i], p.mass[j], in.inv_rho[j], ur, F);
   }
-  // the fused SPS gradient's terms (FusedSps), from i's volume and velocity and j's
-  template <class S, class J>
-  [[gnu::always_inline]] void gradient_terms_of(const Side& si, const J& jd, const VecT<kDim, S>& ui, const VecT<kDim, S>& rij,
-                                                const S& F, AccT<S>& ai, AccT<S>& aj) const {
-    vg.gradient_terms(si.volume, S(jd.mass() / jd.rho()), jd.vel() - ui, rij, F, ai.grad, aj.grad);
-  }
 
   // Each pair once (core/pair_loop.hpp): between fluid particles both sides' terms from the
   // pair's shared factors (each term is m_j X_ij for i and m_i X_ji for j); with a boundary
@@ -453,7 +447,6 @@ struct ForcePass {
       fold(j, lj, *thread_totals);
     }
   }
-
 
   [[gnu::always_inline]] void fluid_pair(const Side& si, const Neighbour& nb, Acc& ai, Local& li, Acc& aj) const {
     // The time-step data (pair count, the largest sigma and nu) go to i only: every pair is seen
@@ -473,19 +466,19 @@ struct ForcePass {
     const std::size_t i = si.i;
     const VecT<kDim, S>& rij = nb.rij;
     const S r2 = nb.r2, F = nb.F;
-    const VecT<kDim, S> ui = splat<S>(si.vel);
-    if constexpr (FusedSps) gradient_terms_of(si, jd, ui, rij, F, ai, aj);
+    const VecT<kDim, S> ui = splat<S>(si.vel), uj = jd.vel();  // (each of j's fields read once)
     const double mi = si.mass;
     const S mj = jd.mass();
+    const S rhoj = jd.rho();
+    if constexpr (FusedSps) vg.gradient_terms(si.volume, S(mj / rhoj), uj - ui, rij, F, ai.grad, aj.grad);
     const S inv_r2e = 1.0 / (r2 + eta2);
-    const VecT<kDim, S> uij = ui - jd.vel();
+    const VecT<kDim, S> uij = ui - uj;
     const S ur = dot(uij, rij);  // = u_ji . r_ji
     const S sig = vabs(ur) * inv_r2e;
     li.sigma = vmax(li.sigma, nb.keep(sig));
     const PhaseData& pi = [&]() -> const PhaseData& { if constexpr (kMany) return phases[si.phase]; else return phase0; }();
     const PhaseData& pj = [&]() -> const PhaseData& { if constexpr (kMany) return phases[p.phase[jd.j]]; else return phase0; }();
     const double rhoi = si.rho;
-    const S rhoj = jd.rho();
     const double inv_rho_i = si.inv_rho;
     const S inv_rho_j = jd.inv_rho();
     const S inv_rho_ij = inv_rho_i * inv_rho_j;
@@ -551,8 +544,7 @@ struct ForcePass {
     }
     if constexpr (Extras) {
       if (inv_w_dx > 0) {
-        const double W = nb.W;
-        const Vec g = rij * (F * shift_weight(W));
+        const Vec g = rij * (F * shift_weight(nb.W));
         ai.x.gradc += g * (mj * inv_rho_j);
         aj.x.gradc -= g * (mi * inv_rho_i);  // grad_j W_ji = -grad_i W_ij
         ai.x.divr -= r2 * F * mj * inv_rho_j;
@@ -762,7 +754,7 @@ void Simulation::compute_rates(double /*t*/) {
       if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, f);
       else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, f);
     };
-    const bool extras = implicit || extrapolated || cfg_.shifting > 0;
+    const bool extras = force_pass_extras();
     auto force_pass = [&](auto mix, auto fused) {
       if (extras) force_pass_with(mix, fused, std::true_type{}, std::true_type{});  // (its accumulator is large anyway)
       else if (cfg_.xsph > 0) force_pass_with(mix, fused, std::false_type{}, std::true_type{});

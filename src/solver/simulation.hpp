@@ -167,6 +167,11 @@ class Simulation {
   // gradient pass, the implicit update, shifting, extrapolated walls or periodic x): then only the
   // wall particles need their neighbour lists.
   bool lanes_only_ = false;
+  // The force pass carries the implicit update's rows, shifting's sums or the extrapolated walls'
+  // continuity (its Extras: no lanes).
+  bool force_pass_extras() const {
+    return cfg_.viscous_update == ViscousUpdate::Implicit || cfg_.boundary == BoundaryMethod::Extrapolated || cfg_.shifting > 0;
+  }
   bool need_gradient_ = false;  // pass 1 runs (SPS of the current evaluation, or sediment)
   bool fused_sps_ = false;      // the force pass sums the gradient for the lagged SPS stress
   TimeStepBounds bounds_;

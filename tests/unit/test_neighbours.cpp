@@ -224,6 +224,17 @@ struct LaneSums {
 };
 }  // namespace
 
+namespace {
+// A copy of a list, rebuilt with lists for the particles i % every == which only.
+NeighbourList partial(const NeighbourList& full, const std::vector<Vec>& pos, std::size_t every, std::size_t which) {
+  NeighbourList part = full;
+  std::vector<std::uint8_t> listed(pos.size());
+  for (std::size_t i = 0; i < pos.size(); ++i) listed[i] = i % every == which;
+  part.build(pos, true, nullptr, &listed);
+  return part;
+}
+}  // namespace
+
 // The lanes mode visits the pairs of the brute force, also after the particles have moved within
 // the list's validity (the cells of the build still hold every pair), and gives the same bits on
 // 1 and 2 threads.
@@ -232,10 +243,7 @@ TEST(NeighbourList, LanesModeEqualsBruteForceAndIgnoresThreads) {
   NeighbourList list(kBox, 0.05, 0.005, false);
   sort_and_build(list, pos, true);
   // and one with lists for the particles outside the lanes only (a lanes-only pass's walls)
-  NeighbourList part = list;
-  std::vector<std::uint8_t> listed(pos.size());
-  for (std::size_t i = 0; i < pos.size(); ++i) listed[i] = i % 7 == 3;
-  part.build(pos, true, nullptr, &listed);
+  const NeighbourList part = partial(list, pos, 7, 3);
   ASSERT_FALSE(part.complete());
   std::mt19937 rng(12);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -270,10 +278,7 @@ TEST(NeighbourList, PartialListsHoldTheListedParticlesOnly) {
   auto pos = random_set(8);
   NeighbourList full(kBox, 0.05, 0.005, false);
   sort_and_build(full, pos, true);
-  NeighbourList part = full;
-  std::vector<std::uint8_t> listed(pos.size());
-  for (std::size_t i = 0; i < pos.size(); ++i) listed[i] = i % 3 == 0;
-  part.build(pos, true, nullptr, &listed);
+  const NeighbourList part = partial(full, pos, 3, 0);
   EXPECT_TRUE(full.complete());
   EXPECT_FALSE(part.complete());
   std::size_t entries = 0;
