@@ -24,10 +24,13 @@ namespace {
 // renormalisation moment M, the kernel sums of the concentration C (P-21) and the neighbour count.
 // Shared by the gradient pass and by the force pass when it carries the lagged SPS stress.
 struct GradientSums { Tensor2 G; SymTensor M, My; double wsum = 0, wsed = 0; std::uint32_t count = 0; };
-// The force pass's share for the lagged SPS stress (water only): the gradient and its moment.
+// The force pass's share for the lagged SPS stress (water only): the gradient and its moment,
+// when the gradient is renormalised; without that, the three sums of its symmetric part are all
+// that the SPS stress and the shear rate read (D.xz = G.xz + G.zx: one sum fewer, and no moment).
 template <class S = double>
 struct GradientOnlySumsT { Tensor2T<S> G; SymTensorT<S> M; };
-using GradientOnlySums = GradientOnlySumsT<>;
+template <class S = double>
+struct StrainSumsT { SymTensorT<S> D; };
 
 // The renormalisation L = M^-1 of a kernel moment M = -sum V_j r_ij (x) grad W (the identity where
 // M is near singular: at free surfaces).
@@ -47,7 +50,7 @@ struct VelocityGradient {
 
   // A pair of fluid particles, both sides' sums from the pair's shared terms: for j the same
   // u_j - u_i and r_ij (both signs flip), with V_i. Counts and concentration sums only into
-  // GradientSums (GradientOnlySums: the force pass's lagged SPS stress, water only).
+  // GradientSums (not into the force pass's sums for the lagged SPS stress).
   [[gnu::always_inline]] void fluid_pair(std::size_t i, const Neighbour& nb, GradientSums& ai, GradientSums& aj) const {
     fluid_pair(i, p.mass[i] / p.rho[i], p.vel[i], nb, ai, aj);
   }
@@ -74,9 +77,14 @@ struct VelocityGradient {
   template <class S, class Sums>
   [[gnu::always_inline]] void gradient_terms(double Vi, const S& Vj, const VecT<kDim, S>& du, const VecT<kDim, S>& rij,
                                              const S& F, Sums& ai, Sums& aj) const {
-    const Tensor2T<S> g = gradient_term(du, rij, F);
-    add(ai.G, g, Vj); add(aj.G, g, Vi);
-    if (correct) { add_moment(ai.M, rij, F * Vj); add_moment(aj.M, rij, F * Vi); }
+    if constexpr (std::is_same_v<Sums, StrainSumsT<S>>) {
+      const SymTensorT<S> d = strain_term(du, rij, F);
+      add(ai.D, d, Vj); add(aj.D, d, Vi);
+    } else {
+      const Tensor2T<S> g = gradient_term(du, rij, F);
+      add(ai.G, g, Vj); add(aj.G, g, Vi);
+      if (correct) { add_moment(ai.M, rij, F * Vj); add_moment(aj.M, rij, F * Vi); }
+    }
   }
   // Fluid i, boundary j: counted; with boundary.wall_shear, no-slip walls shear the fluid: they
   // enter with Morris's extrapolated velocity (and the volume of the viscous sum). Off by
@@ -93,8 +101,13 @@ struct VelocityGradient {
     const Vec& rij = nb.rij;
     const double F = nb.F;
     const double V = p.mass[j] / p.rho[j];
-    add(a.G, gradient_term(no_slip_velocity(p, i, j, rij, dx) - p.vel[i], rij, F), V);
-    if (correct) add_moment(a.M, rij, F * V);
+    const Vec du = no_slip_velocity(p, i, j, rij, dx) - p.vel[i];
+    if constexpr (std::is_same_v<Sums, StrainSumsT<>>) {
+      add(a.D, strain_term(du, rij, F), V);
+    } else {
+      add(a.G, gradient_term(du, rij, F), V);
+      if (correct) add_moment(a.M, rij, F * V);
+    }
   }
   // The gradient: G, or G M^-1 where the inverse exists (not near free surfaces).
   template <class Sums>
@@ -105,14 +118,24 @@ struct VelocityGradient {
     return {G.xx * L.xx + G.xz * L.xz, G.xx * L.xz + G.xz * L.zz, G.zx * L.xx + G.zz * L.xz,
             G.zx * L.xz + G.zz * L.zz};
   }
+  // From the strain sums (no renormalisation): a tensor with the gradient's xx, zz and xz + zx
+  // (in its xz), which is all that the SPS stress and the shear rate read.
+  Tensor2 gradient(const StrainSumsT<>& a) const { return {a.D.xx, a.D.xz, 0.0, a.D.zz}; }
 
   // (u_j - u_i) (x) r_ij F; enters times V.
   template <class S>
   static Tensor2T<S> gradient_term(const VecT<kDim, S>& du, const VecT<kDim, S>& rij, const S& F) {
     return {du[0] * rij[0] * F, du[0] * rij[1] * F, du[1] * rij[0] * F, du[1] * rij[1] * F};
   }
+  // its symmetric part: xx, zz and xz + zx
+  template <class S>
+  static SymTensorT<S> strain_term(const VecT<kDim, S>& du, const VecT<kDim, S>& rij, const S& F) {
+    return {du[0] * rij[0] * F, (du[0] * rij[1] + du[1] * rij[0]) * F, du[1] * rij[1] * F};
+  }
   template <class S>
   static void add(Tensor2T<S>& t, const Tensor2T<S>& d, const auto& s) { t.xx += d.xx * s; t.xz += d.xz * s; t.zx += d.zx * s; t.zz += d.zz * s; }
+  template <class S>
+  static void add(SymTensorT<S>& t, const SymTensorT<S>& d, const auto& s) { t.xx += d.xx * s; t.xz += d.xz * s; t.zz += d.zz * s; }
   // a kernel moment's term -r_ij (x) r_ij F V (symmetric), with FV = F V
   template <class S>
   static void add_moment(SymTensorT<S>& t, const VecT<kDim, S>& rij, const S& FV) {
@@ -222,16 +245,19 @@ struct CountPass {
 // mixed-pair viscosity.
 enum class PhaseMix { OneNewtonian, OneHBP, Many };
 
-// FusedSps (numerics.sps_stress = "lagged", water only): the pass also sums the velocity
-// gradient and leaves in out.sps the SPS stress that the next evaluation uses, as DualSPHysics
-// does; the gradient pass is then not needed.
+// Fused (numerics.sps_stress = "lagged", water only): the pass also sums the velocity gradient
+// (its symmetric part, or with the renormalisation the gradient and its moment) and leaves in
+// out.sps the SPS stress that the next evaluation uses, as DualSPHysics does; the gradient pass
+// is then not needed.
 // Extras (the implicit viscous update, shifting or pressure-extrapolated walls): the accumulator
 // carries those options' sums; Xsph (XSPH, or Extras): it carries the XSPH sum. Without either
 // it is 24 bytes (40 with XSPH): the time-step data are not in it (Local).
-template <PhaseMix Mix, bool FusedSps, bool Extras, bool Xsph>
+enum class FusedSums { None, Strain, Gradient };
+template <PhaseMix Mix, FusedSums Fused, bool Extras, bool Xsph>
 struct ForcePass {
-  // W itself (not its gradient) enters only XSPH, shifting and the fused SPS gradient's sums
-  static constexpr bool kNeedsKernelValue = Xsph || Extras || FusedSps;
+  static constexpr bool FusedSps = Fused != FusedSums::None;
+  // W itself (not its gradient) enters only XSPH and shifting
+  static constexpr bool kNeedsKernelValue = Xsph || Extras;
   const Particles& p;
   const std::vector<PhaseData>& phases;
   const Config& cfg;
@@ -310,7 +336,8 @@ struct ForcePass {
     VecT<kDim, S> a; S drho = 0;
     [[no_unique_address]] std::conditional_t<Xsph, VecT<kDim, S>, NoXsph> xsph;
     [[no_unique_address]] std::conditional_t<Extras, ExtraSums, NoExtras> x;
-    [[no_unique_address]] std::conditional_t<FusedSps, GradientOnlySumsT<S>, NoGradient> grad;
+    [[no_unique_address]] std::conditional_t<Fused == FusedSums::Gradient, GradientOnlySumsT<S>,
+                                             std::conditional_t<FusedSps, StrainSumsT<S>, NoGradient>> grad;
   };
   using Acc = AccT<double>;
   // A particle's time-step data (its pair count, largest sigma and nu) from its own sweep (in
@@ -375,9 +402,11 @@ struct ForcePass {
     f(acc.drho);
     if constexpr (Xsph)
       for (int d = 0; d < kDim; ++d) f(acc.xsph[d]);
-    if constexpr (FusedSps) {
+    if constexpr (Fused == FusedSums::Gradient) {
       f(acc.grad.G.xx); f(acc.grad.G.xz); f(acc.grad.G.zx); f(acc.grad.G.zz);
       f(acc.grad.M.xx); f(acc.grad.M.xz); f(acc.grad.M.zz);
+    } else if constexpr (FusedSps) {
+      f(acc.grad.D.xx); f(acc.grad.D.xz); f(acc.grad.D.zz);
     }
   }
   [[gnu::always_inline]] LaneMask pair_lanes(const LaneView& view, const Side& si, LaneNeighbour& nb, AccT<Lanes>& ai,
@@ -762,9 +791,15 @@ void Simulation::compute_rates(double /*t*/) {
     };
     using One = std::integral_constant<PhaseMix, PhaseMix::OneNewtonian>;
     using Many = std::integral_constant<PhaseMix, PhaseMix::Many>;
-    if (phases_.size() == 1 && phases_[0].sediment) force_pass(std::integral_constant<PhaseMix, PhaseMix::OneHBP>{}, std::false_type{});
-    else if (phases_.size() == 1) fused_sps_ ? force_pass(One{}, std::true_type{}) : force_pass(One{}, std::false_type{});
-    else fused_sps_ ? force_pass(Many{}, std::true_type{}) : force_pass(Many{}, std::false_type{});
+    using NotFused = std::integral_constant<FusedSums, FusedSums::None>;
+    auto fused_or_not = [&](auto mix) {
+      if (!fused_sps_) force_pass(mix, NotFused{});
+      else if (cfg_.gradient_correction) force_pass(mix, std::integral_constant<FusedSums, FusedSums::Gradient>{});
+      else force_pass(mix, std::integral_constant<FusedSums, FusedSums::Strain>{});
+    };
+    if (phases_.size() == 1 && phases_[0].sediment) force_pass(std::integral_constant<PhaseMix, PhaseMix::OneHBP>{}, NotFused{});
+    else if (phases_.size() == 1) fused_or_not(One{});
+    else fused_or_not(Many{});
   });
 
   // time-step bounds (MODEL.md §9)
