@@ -30,17 +30,19 @@ inline double interface_term(double K, double rho0_a, double rho0_b, double Pi, 
 }
 
 // Morris et al. (1997) laminar viscosity (P-10): m_j 4 nu_ij (r_ij . grad W)/((rho_i+rho_j)(r^2+eta^2)) u_ij,
-// returned as the scalar factor of u_ij. inv_r2e = 1/(r^2 + eta^2), shared by the pair's terms.
-inline auto laminar_factor(auto mj, auto nu_ij, auto rhoi, auto rhoj, auto r2, auto F, auto inv_r2e) {
-  return mj * 4.0 * nu_ij * (r2 * F) * inv_r2e / (rhoi + rhoj);
+// returned as the scalar factor of u_ij. inv_r2e = 1/(r^2 + eta^2) and inv_rho_sum =
+// 1/(rho_i + rho_j), shared by the pair's terms (a division costs several multiplications).
+inline auto laminar_factor(auto mj, auto nu_ij, auto inv_rho_sum, auto r2, auto F, auto inv_r2e) {
+  return mj * 4.0 * nu_ij * (r2 * F) * inv_r2e * inv_rho_sum;
 }
 
 // Monaghan (1992) artificial viscosity: -m_j Pi_ij grad W, Pi_ij = -alpha c_ij mu_ij / rho_ij,
 // mu_ij = h u_ij.r_ij/(r^2 + eta^2), for approaching pairs only; scalar factor of r_ij.
-// Branch-free (min instead of a test): about half the pairs approach, unpredictably.
-inline auto artificial_factor(auto mj, auto alpha, auto h, auto cij, auto rho_ij, auto ur, auto F, auto inv_r2e) {
+// inv_rho_ij = 1/rho_ij (the pair's mean density). Branch-free (min instead of a test): about
+// half the pairs approach, unpredictably.
+inline auto artificial_factor(auto mj, auto alpha, auto h, auto cij, auto inv_rho_ij, auto ur, auto F, auto inv_r2e) {
   const auto mu = h * vmin(ur, decltype(ur)(0.0)) * inv_r2e;
-  return mj * alpha * cij * mu / rho_ij * F;  // -m_j * (-alpha c mu / rho) * F
+  return mj * alpha * cij * mu * inv_rho_ij * F;  // -m_j * (-alpha c mu / rho) * F
 }
 
 // Continuity: Grenier (P-9) rho_i (m_j/rho_j) u_ij.grad W, or classic (P-6) m_j u_ij.grad W.

@@ -449,7 +449,7 @@ struct ForcePass {
   void store_viscous(std::size_t i, std::size_t j, double r2, double F, double inv_r2e, double factor, Acc& a) const {
     if constexpr (Extras) {
       csr->col[a.x.k] = static_cast<std::uint32_t>(j);
-      csr->geo[a.x.k] = -p.mass[i] * factor * pair::laminar_factor(p.mass[j], 1.0, p.rho[i], p.rho[j], r2, F, inv_r2e);
+      csr->geo[a.x.k] = -p.mass[i] * factor * pair::laminar_factor(p.mass[j], 1.0, 1.0 / (p.rho[i] + p.rho[j]), r2, F, inv_r2e);
       ++a.x.k;
     }
   }
@@ -499,7 +499,8 @@ struct ForcePass {
     const double mi = si.mass;
     const S mj = jd.mass();
     const S rhoj = jd.rho();
-    if constexpr (FusedSps) vg.gradient_terms(si.volume, S(mj / rhoj), uj - ui, rij, F, ai.grad, aj.grad);
+    const S inv_rho_j = jd.inv_rho();
+    if constexpr (FusedSps) vg.gradient_terms(si.volume, S(mj * inv_rho_j), uj - ui, rij, F, ai.grad, aj.grad);
     const S inv_r2e = 1.0 / (r2 + eta2);
     const VecT<kDim, S> uij = ui - uj;
     const S ur = dot(uij, rij);  // = u_ji . r_ji
@@ -509,8 +510,8 @@ struct ForcePass {
     const PhaseData& pj = [&]() -> const PhaseData& { if constexpr (kMany) return phases[p.phase[jd.j]]; else return phase0; }();
     const double rhoi = si.rho;
     const double inv_rho_i = si.inv_rho;
-    const S inv_rho_j = jd.inv_rho();
     const S inv_rho_ij = inv_rho_i * inv_rho_j;
+    const S inv_rho_sum = 1.0 / (rhoi + rhoj);  // (the laminar, artificial and XSPH terms)
     bool interface = false;
     if constexpr (kMany) interface = si.phase != p.phase[jd.j];
     // pressure (P-10) with the interface term (P-11) between different phases: the factor of
@@ -528,7 +529,7 @@ struct ForcePass {
     else nu_ij = pair_viscosity(phases, out, i, jd.j);
     if (!implicit_viscosity) {
       if (nu_ij > 0) {  // (an inviscid phase, nu = 0, skips the term)
-        const S lam = pair::laminar_factor(1.0, nu_ij, rhoi, rhoj, r2, F, inv_r2e);
+        const S lam = pair::laminar_factor(1.0, nu_ij, inv_rho_sum, r2, F, inv_r2e);
         ai.a += uij * (mj * lam);
         aj.a -= uij * (mi * lam);  // u_ji = -u_ij
       }
@@ -539,7 +540,7 @@ struct ForcePass {
     li.nu = std::max(li.nu, nu_ij);
     if (alpha > 0) {
       const S cij = 0.5 * (si.sound + jd.sound());
-      fr += pair::artificial_factor(1.0, alpha, h, cij, 0.5 * (rhoi + rhoj), ur, F, inv_r2e);
+      fr += pair::artificial_factor(1.0, alpha, h, cij, 2.0 * inv_rho_sum, ur, F, inv_r2e);
     }
     VecT<kDim, S> f = rij * fr;
     // the particles' stresses: SPS between water particles (P-8), the yield stress between
@@ -582,7 +583,7 @@ struct ForcePass {
     }
     if constexpr (Xsph) {
       if (xsph_eps > 0) {
-        const VecT<kDim, S> x = uij * (2.0 / (rhoi + rhoj) * nb.W);
+        const VecT<kDim, S> x = uij * (2.0 * inv_rho_sum * nb.W);
         ai.xsph -= x * mj;  // (u_j - u_i) m_j 2 W/(rho_i + rho_j)
         aj.xsph += x * mi;
       }
@@ -623,7 +624,7 @@ struct ForcePass {
         const double Vj = wall_volume(j);
         double fr = -Vj * (out.press[i] + out.press[j]) * in.inv_rho[i] * F;
         if (cfg.artificial_alpha > 0)
-          fr += pair::artificial_factor(Vj * p.rho[i], cfg.artificial_alpha, h, in.sound[i], p.rho[i], ur, F, inv_r2e);
+          fr += pair::artificial_factor(Vj * p.rho[i], cfg.artificial_alpha, h, in.sound[i], in.inv_rho[i], ur, F, inv_r2e);
         a.a += rij * fr;
         a.x.drho_wall += p.rho[i] * Vj * ur * F;  // continuity with the moving wall
       }
@@ -647,13 +648,14 @@ struct ForcePass {
       double fr = pair::pressure_factor(p.mass[j], in.p_rho2[i], in.p_rho2[j], 0.0, F);
       if (cfg.artificial_alpha > 0) {
         const double cij = 0.5 * (in.sound[i] + in.sound[j]);
-        fr += pair::artificial_factor(p.mass[j], cfg.artificial_alpha, h, cij, 0.5 * (rhoi + rhoj), ur, F, inv_r2e);
+        fr += pair::artificial_factor(p.mass[j], cfg.artificial_alpha, h, cij, 2.0 / (rhoi + rhoj), ur, F, inv_r2e);
       }
       a.a += rij * fr;
       a.drho += continuity(i, j, ur, F);
     }
     if (p.no_slip[j]) {
-      if (!implicit_viscosity) a.a += (p.vel[i] - uj) * pair::laminar_factor(p.mass[j], nu_i, p.rho[i], p.rho[j], r2, F, inv_r2e);
+      if (!implicit_viscosity)
+        a.a += (p.vel[i] - uj) * pair::laminar_factor(p.mass[j], nu_i, 1.0 / (p.rho[i] + p.rho[j]), r2, F, inv_r2e);
       // a no-slip wall carries the fluid's own yield stress (a mirror, as it carries its density):
       // m_j (tau_i/rho_i^2 + tau_i/rho_i^2) . grad W
       if (yield_divergence && phases[p.phase[i]].sediment)
