@@ -282,6 +282,14 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
                       std::uint32_t end1) {
     const std::uint32_t rb[2] = {i + 1, begin1}, re[2] = {end0, end1};
     thread_local std::vector<Neighbour> left;  // the lanes left to pair_both
+    // What the sweep reads, in locals: the stores to the accumulators cannot alias them, so the
+    // compiler keeps them (and what the kernel derives from its constants) out of the loop
+    // instead of reloading them after each store.
+    const Kernel kern = kernel;
+    const Vec* const xs = pos.data();
+    double* const acc_base = base;
+    const std::size_t stride = n;
+    const double reach2 = support2;
     const auto ci = f.context(i);
     Local li{};
     LaneLocal ll{};
@@ -291,17 +299,17 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
     for (int r = 0; r < 2; ++r)
       for (std::uint32_t k = rb[r]; k < re[r]; k += kLanes) {
         const int count = static_cast<int>(re[r] - k);
-        LaneNeighbour nb{k, count, {}, xi - load_vec_lanes(pos.data(), k, count), {}, {}, {}, {}};
+        LaneNeighbour nb{k, count, {}, xi - load_vec_lanes(xs, k, count), {}, {}, {}, {}};
         nb.r2 = norm2(nb.rij);
-        nb.in = lane < static_cast<double>(count) && nb.r2 < support2;
+        nb.in = lane < static_cast<double>(count) && nb.r2 < reach2;
         if (stdx::none_of(nb.in)) continue;
         nb.r = vsqrt(nb.r2);
-        nb.F = nb.keep(kernel.grad_factor(nb.r));
-        nb.W = detail::needs_kernel_value<Interaction>() ? nb.keep(kernel.W(nb.r)) : Lanes(0.0);
+        nb.F = nb.keep(kern.grad_factor(nb.r));
+        nb.W = detail::needs_kernel_value<Interaction>() ? nb.keep(kern.W(nb.r)) : Lanes(0.0);
         LaneAcc aj{};
         const LaneMask rest = f.pair_lanes(view, ci, nb, ai, ll, aj);  // (nb.in: the lanes it did)
-        double* field = base;
-        Interaction::for_each_field(aj, [&](Lanes& v) { add_lanes(field, k, nb.in, v); field += n; });
+        double* field = acc_base;
+        Interaction::for_each_field(aj, [&](Lanes& x) { add_lanes(field, k, nb.in, x); field += stride; });
         if (stdx::any_of(rest)) {  // kept for after the sweep: no call inside it (which would
           alignas(64) double rx[kLanes], rz[kLanes];  // make the compiler keep the lanes in memory)
           nb.rij[0].copy_to(rx, stdx::vector_aligned);
