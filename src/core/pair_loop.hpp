@@ -255,8 +255,11 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
       if (!ia.lanes_for(i) && !list.has_list(i))
         throw std::logic_error("for_each_pair: a particle outside the lanes without a list");
 
-  // i through its list (the particles that lanes_for(i) leaves out: few, the walls)
-  auto by_list = [&](const Interaction& f, std::uint32_t i) {
+  // i through its list (the particles that lanes_for(i) leaves out: few, the walls). Both sweeps
+  // are inlined into the stripe's loop: the stripe's copy of the interaction then never has its
+  // address taken, so the compiler knows that no store reaches it and keeps its members in
+  // registers across the blocks (0.95-0.98x on the comparison cases).
+  auto by_list = [&](const Interaction& f, std::uint32_t i) __attribute__((always_inline)) {
     const auto ci = f.context(i);
     Local li{};
     Acc ai = get(i);
@@ -279,7 +282,7 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
   // its cell with the one above, and the three of the next column; view: the interaction's
   // lane_view()
   auto by_lanes = [&](const Interaction& f, const auto& view, std::uint32_t i, std::uint32_t end0, std::uint32_t begin1,
-                      std::uint32_t end1) {
+                      std::uint32_t end1) __attribute__((always_inline)) {
     const std::uint32_t rb[2] = {i + 1, begin1}, re[2] = {end0, end1};
     thread_local std::vector<Neighbour> left;  // the lanes left to pair_both
     // What the sweep reads, in locals: the stores to the accumulators cannot alias them, so the
