@@ -132,7 +132,8 @@ void for_each_pair(Policy policy, const NeighbourList& list, const std::vector<V
   // (about a third fall outside it) and only the index of an accepted one is kept; then r_ij,
   // r, F and W of the accepted ones are computed, once for both sides' terms; then the
   // interaction runs on them, in the list's order (docs/PERFORMANCE.md).
-  auto do_particle = [&](const Interaction& f, std::uint32_t i) {
+  // (inlined into the stripe's loop: see by_list below)
+  auto do_particle = [&](const Interaction& f, std::uint32_t i) __attribute__((always_inline)) {
     thread_local std::vector<Neighbour> nb;
     thread_local std::vector<std::uint32_t> cand;  // the test writes 4 bytes per entry
     if (nb.size() < longest) { nb.resize(longest); cand.resize(longest); }
