@@ -72,12 +72,6 @@ template <class S>
   const int m = std::min(count, kLanes);
   return {{Lanes([&](int l) { return l < m ? v[k + l][0] : 0.0; }), Lanes([&](int l) { return l < m ? v[k + l][1] : 0.0; })}};
 }
-// The same for symmetric tensors {xx, xz, zz}.
-[[gnu::always_inline]] inline SymTensorT<Lanes> load_sym_lanes(const SymTensor* t, std::size_t k, int count) {
-  const int m = std::min(count, kLanes);
-  return {Lanes([&](int l) { return l < m ? t[k + l].xx : 0.0; }), Lanes([&](int l) { return l < m ? t[k + l].xz : 0.0; }),
-          Lanes([&](int l) { return l < m ? t[k + l].zz : 0.0; })};
-}
 // Lanes whose byte in p[k ..] equals value (lanes beyond count: false).
 [[gnu::always_inline]] inline LaneMask lanes_equal(const std::uint8_t* p, std::size_t k, int count, std::uint8_t value) {
   const int m = std::min(count, kLanes);

@@ -368,12 +368,13 @@ struct ForcePass {
   struct LaneView {
     const double *mass, *rho, *inv_rho, *p_rho2, *press, *sound;
     const Vec* vel;
-    const SymTensor* sps;
+    const double *sps_xx, *sps_xz, *sps_zz;  // (in.sps_*: sps_in by component)
     const std::uint8_t* kind;
   };
   LaneView lane_view() const {
     return {p.mass.data(), p.rho.data(), in.inv_rho.data(), in.p_rho2.data(), out.press.data(), in.sound.data(),
-            p.vel.data(), sps_in.data(), reinterpret_cast<const std::uint8_t*>(p.kind.data())};
+            p.vel.data(), in.sps_xx.data(), in.sps_xz.data(), in.sps_zz.data(),
+            reinterpret_cast<const std::uint8_t*>(p.kind.data())};
   }
   struct JLanes {
     const LaneView& v;
@@ -386,7 +387,9 @@ struct ForcePass {
     Lanes press() const { return load_lanes(v.press, k, count); }
     Lanes sound() const { return load_lanes(v.sound, k, count); }
     VecT<kDim, Lanes> vel() const { return load_vec_lanes(v.vel, k, count); }
-    SymTensorT<Lanes> sps() const { return load_sym_lanes(v.sps, k, count); }
+    SymTensorT<Lanes> sps() const {
+      return {load_lanes(v.sps_xx, k, count), load_lanes(v.sps_xz, k, count), load_lanes(v.sps_zz, k, count)};
+    }
   };
 
   // The pair loop's lanes (core/pair_loop.hpp): a one-phase Newtonian pass without the extras,
@@ -775,11 +778,23 @@ void Simulation::compute_rates(double /*t*/) {
       else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, w);
     }
     const VelocityGradient vg = velocity_gradient(cfg_, p, phases_);
+    const std::vector<SymTensor>& sps_in = fused_sps_ ? p.sps_lagged : p.sps;
+    if (lanes_ && lanes_sps_) {  // the lanes read the stress by component
+      pair_in_.sps_xx.resize(n);
+      pair_in_.sps_xz.resize(n);
+      pair_in_.sps_zz.resize(n);
+#pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
+      for (std::size_t i = 0; i < n; ++i) {
+        pair_in_.sps_xx[i] = sps_in[i].xx;
+        pair_in_.sps_xz[i] = sps_in[i].xz;
+        pair_in_.sps_zz[i] = sps_in[i].zz;
+      }
+    }
     auto force_pass_with = [&](auto mix, auto fused, auto extras, auto xsph) {
       ForcePass<decltype(mix)::value, decltype(fused)::value, decltype(extras)::value, decltype(xsph)::value> f{p, phases_, cfg_, wall_, eos_, pair_in_, p, force_totals_, h, eta2,
                                           cfg_.diffusion_delta * h * c0_, cfg_.boundary == BoundaryMethod::Dynamic,
                                           extrapolated, implicit, implicit ? &csr_ : nullptr,
-                                          fused_sps_ ? p.sps_lagged : p.sps, vg, sps_, !eta_yield_.empty(), yield_L_.data(),
+                                          sps_in, vg, sps_, !eta_yield_.empty(), yield_L_.data(),
                                           cfg_.shifting > 0 ? 1.0 / kernel.W(cfg_.dx) : 0.0};
       f.lanes_on = lanes_;
       if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, f);

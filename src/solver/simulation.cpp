@@ -72,6 +72,7 @@ void Simulation::init(bool fresh) {
   fused_sps_ = cfg_.sps && cfg_.sps_stress == SpsStress::Lagged && !any_sediment;
   need_gradient_ = (cfg_.sps && !fused_sps_) || any_sediment;
   lanes_only_ = cfg_.phases.size() == 1 && !any_sediment && !need_gradient_ && !cfg_.periodic_x && !force_pass_extras();
+  lanes_sps_ = cfg_.sps && cfg_.phases.size() == 1 && !any_sediment && !cfg_.periodic_x && !force_pass_extras();
   p_.keep_rheology_fields(cfg_.sps || any_sediment);
   p_.keep_lagged_sps(fused_sps_);
   p_.keep_position_correction(cfg_.xsph > 0 || cfg_.shifting > 0);

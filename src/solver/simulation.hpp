@@ -71,6 +71,9 @@ struct PairInputs {
   std::vector<double> inv_rho;  // 1/rho
   std::vector<double> p_rho2;   // P/rho^2
   std::vector<double> sound;    // c(rho)
+  // The SPS stress / rho the force pass reads, one array per component, for the pair loop's
+  // lanes (which then load kLanes particles' values with one load each; sized only then).
+  std::vector<double> sps_xx, sps_xz, sps_zz;
   void resize(std::size_t n) { inv_rho.resize(n); p_rho2.resize(n); sound.resize(n); }
 };
 
@@ -167,6 +170,8 @@ class Simulation {
   // gradient pass, the implicit update, shifting, extrapolated walls or periodic x): then only the
   // wall particles need their neighbour lists.
   bool lanes_only_ = false;
+  // The force pass runs in the lanes and reads the SPS stress (a one-phase water case with SPS).
+  bool lanes_sps_ = false;
   // The force pass carries the implicit update's rows, shifting's sums or the extrapolated walls'
   // continuity (its Extras: no lanes).
   bool force_pass_extras() const {
