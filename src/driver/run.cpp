@@ -291,13 +291,24 @@ std::string fixed1(double x) {
   return os.str();
 }
 
+// The peak resident memory of this process (bytes): VmHWM, the high-water mark of its own address
+// space. Not getrusage's ru_maxrss: Linux folds into it the resident size of the process that
+// exec'd it (the parent at fork), so a run started from a 12 MB Python script reported 12 MB.
+double peak_resident_bytes() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmHWM:", 0) == 0) return 1024.0 * std::stod(line.substr(6));  // "VmHWM:  11256 kB"
+  struct rusage ru {};
+  ::getrusage(RUSAGE_SELF, &ru);
+  return ru.ru_maxrss * 1024.0;
+}
+
 std::string performance_report(const Simulation& sim, double wall, const std::string& dir) {
   const StepTimings& t = sim.timings();
   const double steps = t.neighbours + t.rates + t.viscous + t.integration;
-  struct rusage ru {};
-  ::getrusage(RUSAGE_SELF, &ru);
   const double n = static_cast<double>(sim.particles().size());
-  const double bytes_per_particle = ru.ru_maxrss * 1024.0 / n;
+  const double bytes_per_particle = peak_resident_bytes() / n;
   const double pairs_per_eval = t.evaluations ? static_cast<double>(t.pairs) / t.evaluations : 0;
   const double ns_per_pair = t.pairs ? 1e9 * t.rates / static_cast<double>(t.pairs) : 0;
   std::ostringstream js;
