@@ -829,15 +829,16 @@ void Simulation::compute_rates(double /*t*/) {
   }
   courant_at_ = all.courant_at;
   viscous_at_ = all.viscous_at;
-  double fmax = 0, cmax = 0, smax = all.sigma, numax = std::max(0.0, all.viscous);
-#pragma omp parallel for reduction(max : fmax, cmax, numax) schedule(static) if (n >= kParallelLoopMin)
+  double fmax2 = 0, cmax = 0, smax = all.sigma, numax = std::max(0.0, all.viscous);
+#pragma omp parallel for reduction(max : fmax2, cmax, numax) schedule(static) if (n >= kParallelLoopMin)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] != Kind::Fluid) continue;
-    fmax = std::max(fmax, norm(p.acc[i]));
-    cmax = std::max(cmax, eos_[p.phase[i]].sound_speed(p.rho[i]));
+    fmax2 = std::max(fmax2, norm2(p.acc[i]));  // (one square root at the end: the same maximum)
+    cmax = std::max(cmax, pair_in_.sound[i]);
     // the yield stress outside the laminar term is explicit: its viscosity bounds the step too
     if (!eta_yield_.empty()) numax = std::max(numax, (p.eta[i] + eta_yield_[i]) * pair_in_.inv_rho[i]);
   }
+  const double fmax = std::sqrt(fmax2);
   bounds_.force = fmax > 0 ? std::sqrt(h / fmax) : HUGE_VAL;
   bounds_.courant = h / (cmax + h * smax);
   // The implicit update is stable at any step, but the viscosities it uses lag the velocities
