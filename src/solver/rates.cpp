@@ -779,7 +779,7 @@ void Simulation::compute_rates(double /*t*/) {
     }
     const VelocityGradient vg = velocity_gradient(cfg_, p, phases_);
     const std::vector<SymTensor>& sps_in = fused_sps_ ? p.sps_lagged : p.sps;
-    if (lanes_ && lanes_sps_) {  // the lanes read the stress by component
+    if (lanes_ && lanes_force_ && cfg_.sps) {  // the lanes read the stress by component
       pair_in_.sps_xx.resize(n);
       pair_in_.sps_xz.resize(n);
       pair_in_.sps_zz.resize(n);

@@ -71,8 +71,7 @@ void Simulation::init(bool fresh) {
   // each evaluation uses the SPS stress of the one before it.
   fused_sps_ = cfg_.sps && cfg_.sps_stress == SpsStress::Lagged && !any_sediment;
   need_gradient_ = (cfg_.sps && !fused_sps_) || any_sediment;
-  lanes_only_ = cfg_.phases.size() == 1 && !any_sediment && !need_gradient_ && !cfg_.periodic_x && !force_pass_extras();
-  lanes_sps_ = cfg_.sps && cfg_.phases.size() == 1 && !any_sediment && !cfg_.periodic_x && !force_pass_extras();
+  lanes_force_ = cfg_.phases.size() == 1 && !any_sediment && !cfg_.periodic_x && !force_pass_extras();
   p_.keep_rheology_fields(cfg_.sps || any_sediment);
   p_.keep_lagged_sps(fused_sps_);
   p_.keep_position_correction(cfg_.xsph > 0 || cfg_.shifting > 0);
@@ -100,8 +99,10 @@ void Simulation::update_neighbours(bool force) {
       wall_flag_.resize(p_.size());
       for (std::size_t i = 0; i < p_.size(); ++i) wall_flag_[i] = p_.kind[i] == Kind::Boundary;
     };
-    // (the walls are both the passive particles and, in a lanes-only case, the listed ones)
-    neighbours_.sort_and_build(p_.pos, sort, !serial_, &wall_flag_, lanes_ && lanes_only_ ? &wall_flag_ : nullptr);
+    // (the walls are both the passive particles and, when every pass runs in the lanes, the
+    // listed ones)
+    const bool lanes_only = lanes_ && lanes_force_ && !need_gradient_;
+    neighbours_.sort_and_build(p_.pos, sort, !serial_, &wall_flag_, lanes_only ? &wall_flag_ : nullptr);
     neighbours_stale_ = false;
     ++timings_.list_builds;
   }

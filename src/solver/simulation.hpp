@@ -166,12 +166,10 @@ class Simulation {
   std::size_t escaped_ = 0, initial_fluid_ = 0;
   bool serial_ = false;
   bool lanes_ = true;
-  // Every pass of this case runs in the pair loop's lanes (a one-phase Newtonian case without a
-  // gradient pass, the implicit update, shifting, extrapolated walls or periodic x): then only the
-  // wall particles need their neighbour lists.
-  bool lanes_only_ = false;
-  // The force pass runs in the lanes and reads the SPS stress (a one-phase water case with SPS).
-  bool lanes_sps_ = false;
+  // The force pass can run in the pair loop's lanes (a one-phase water case without the implicit
+  // update, shifting, extrapolated walls or periodic x). If no gradient pass runs either, every
+  // pass does, and only the wall particles need their neighbour lists.
+  bool lanes_force_ = false;
   // The force pass carries the implicit update's rows, shifting's sums or the extrapolated walls'
   // continuity (its Extras: no lanes).
   bool force_pass_extras() const {
