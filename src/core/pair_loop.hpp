@@ -1,7 +1,9 @@
 // The one neighbour-loop primitive (STYLE.md §3). Every interaction is a functor with
 //   bool wants(i); Acc begin(i); void end(i, Acc&) and either
 //   void pair(i, const Neighbour& nb, Acc& acc_i)   one-sided: called for each ordered pair (i, nb.j)
-//                                                   with ia.wants(i), j != i, |r_ij| < support; or
+//                                                   with ia.wants(i), j != i, |r_ij| < support
+//                                                   (gathered from i's cells: see
+//                                                   for_each_pair_gather); or
 //   void pair_both(i, const Neighbour& nb, Acc& acc_i, Acc& acc_j)
 //                                                   symmetric: called once for each unordered pair
 //                                                   (i, nb.j) within the support (either wanted);
@@ -97,7 +99,7 @@ constexpr bool needs_kernel_value() {
   else return true;
 }
 template <class I, class Acc>
-concept Symmetric = WithContext<I, Acc> || requires(const I& ia, Acc& a, const Neighbour& nb) { ia.pair_both(0u, nb, a, a); };
+concept Symmetric = WithLocal<I, Acc> || WithContext<I, Acc> || requires(const I& ia, Acc& a, const Neighbour& nb) { ia.pair_both(0u, nb, a, a); };
 template <class I>
 constexpr bool has_lanes() {
   if constexpr (requires { I::kLanes; }) return I::kLanes;
@@ -108,13 +110,31 @@ constexpr bool has_lanes() {
 template <class Policy, class Kernel, class Interaction>
 void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
                          const Interaction& ia);
+template <class Policy, class Kernel, class Interaction>
+void for_each_pair_gather(Policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
+                          const Interaction& ia);
+
+template <class Policy, class Kernel, class Interaction>
+void for_each_pair_list(Policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
+                        const Interaction& ia);
 
 template <class Policy, class Kernel, class Interaction>
 void for_each_pair(Policy policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
                    const Interaction& ia) {
   if (list.size() != pos.size()) throw std::logic_error("for_each_pair: the neighbour list is stale");
-  if constexpr (detail::has_lanes<Interaction>())
-    if (ia.lanes() && !list.grid().periodic_x()) return for_each_pair_lanes(policy, list, pos, kernel, ia);
+  if constexpr (!detail::Symmetric<Interaction, decltype(ia.begin(0))>) {
+    for_each_pair_gather(policy, list, pos, kernel, ia);
+  } else {
+    if constexpr (detail::has_lanes<Interaction>())
+      if (ia.lanes() && !list.grid().periodic_x()) return for_each_pair_lanes(policy, list, pos, kernel, ia);
+    for_each_pair_list(policy, list, pos, kernel, ia);
+  }
+}
+
+// The list mode: each particle's halved list (a symmetric interaction).
+template <class Policy, class Kernel, class Interaction>
+void for_each_pair_list(Policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
+                        const Interaction& ia) {
   if (!list.complete())
     throw std::logic_error("for_each_pair: a list built for some particles only, and a pass that needs all lists");
   using Acc = decltype(ia.begin(0));
@@ -167,15 +187,8 @@ void for_each_pair(Policy policy, const NeighbourList& list, const std::vector<V
     } else if constexpr (detail::WithContext<Interaction, Acc>) {
       const auto ci = f.context(i);
       for (std::size_t q = 0; q < k; ++q) f.pair_both(ci, nbs[q], ai, acc[nbs[q].j]);
-    } else if constexpr (detail::Symmetric<Interaction, Acc>) {
-      for (std::size_t q = 0; q < k; ++q) f.pair_both(i, nbs[q], ai, acc[nbs[q].j]);
     } else {
-      const bool wi = f.wants(i);
-      for (std::size_t q = 0; q < k; ++q) {
-        const Neighbour& nq = nbs[q];
-        if (wi) f.pair(i, nq, ai);
-        if (f.wants(nq.j)) f.pair(nq.j, seen_from_j(nq, i), acc[nq.j]);
-      }
+      for (std::size_t q = 0; q < k; ++q) f.pair_both(i, nbs[q], ai, acc[nbs[q].j]);
     }
     acc[i] = ai;
   };
@@ -386,6 +399,72 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
     for (int s = 0; s < ns; s += 2) sweep_colour(s);
     for (int s = 1; s < ns; s += 2) sweep_colour(s);
     for (std::uint32_t i = 0; i < n; ++i) end_all(i);
+  }
+}
+
+// One-sided passes: each particle that wants(i) gathers from the 3x3 cells around its cell of
+// the list's build, which hold all its neighbours while the list is valid (core/neighbour_list.hpp).
+// A pass over a few particles (the walls' pressure) then costs their neighbourhoods only, not a
+// sweep of every list; each thread writes only the accumulators of its own particles. The lists
+// are not read, so the pairs of two passive particles are seen too (as by the brute force).
+template <class Policy, class Kernel, class Interaction>
+void for_each_pair_gather(Policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
+                          const Interaction& ia) {
+  using Acc = decltype(ia.begin(0));
+  const NeighbourGrid& grid = list.grid();
+  const std::uint32_t* start = grid.cell_start().data();
+  const int nx = grid.cells_x(), nz = grid.cells_z(), ns = grid.stripes(), per = grid.cells_per_stripe();
+  const bool periodic = grid.periodic_x();
+  if (periodic && nx < 3) throw std::logic_error("for_each_pair: a periodic grid of fewer than three cells");
+  const double support2 = list.support() * list.support();
+  static std::vector<Acc> acc;  // (as the list mode's: kept between calls)
+  const auto n = static_cast<std::uint32_t>(pos.size());
+  if (acc.size() < n) acc.resize(n);
+  auto gather_cell = [&](int c) {
+    const int cx = grid.cell_x(c), cz = grid.cell_z(c);
+    std::uint32_t b[9], e[9];
+    int nc = 0;
+    for (int dx = -1; dx <= 1; ++dx) {
+      int x = cx + dx;
+      if (periodic) x = (x + nx) % nx;
+      else if (x < 0 || x >= nx) continue;
+      for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, nz - 1); ++z) {
+        b[nc] = start[grid.cell_index(x, z)];
+        e[nc++] = start[grid.cell_index(x, z) + 1];
+      }
+    }
+    for (std::uint32_t i = start[c]; i < start[c + 1]; ++i) {
+      if (!ia.wants(i)) continue;
+      Acc a = ia.begin(i);
+      const Vec xi = pos[i];
+      for (int q = 0; q < nc; ++q)
+        for (std::uint32_t j = b[q]; j < e[q]; ++j) {
+          const Vec rij = list.separation(xi, pos[j]);
+          const double r2 = norm2(rij);
+          if (!(r2 < support2) || j == i) continue;
+          const double r = std::sqrt(r2);
+          ia.pair(i, Neighbour{j, rij, r2, r, kernel.grad_factor(r), detail::needs_kernel_value<Interaction>() ? kernel.W(r) : 0.0}, a);
+        }
+      acc[i] = std::move(a);
+    }
+  };
+  auto gather_stripe = [&](int s) {
+    for (int c = s * per; c < (s + 1) * per; ++c) gather_cell(c);
+  };
+  // end() only after every gather: a pass may read in pair() what end() writes
+  if constexpr (std::is_same_v<Policy, OpenMPPolicy>) {
+#pragma omp parallel
+    {
+#pragma omp for schedule(dynamic, 1)
+      for (int s = 0; s < ns; ++s) gather_stripe(s);
+#pragma omp for schedule(static)
+      for (std::uint32_t i = 0; i < n; ++i)
+        if (ia.wants(i)) ia.end(i, acc[i]);
+    }
+  } else {
+    for (int s = 0; s < ns; ++s) gather_stripe(s);
+    for (std::uint32_t i = 0; i < n; ++i)
+      if (ia.wants(i)) ia.end(i, acc[i]);
   }
 }
 

@@ -24,6 +24,18 @@ struct Collect {
   void pair(std::size_t, const Neighbour& nb, Acc& a) const { a.s.insert(nb.j); }
   void end(std::size_t i, Acc& a) const { out[i] = a.s; }
 };
+// The same through the lists (a symmetric pass: each pair once, into both sides).
+struct CollectBoth {
+  std::vector<std::set<std::uint32_t>>& out;
+  struct Acc { std::set<std::uint32_t> s; };
+  bool wants(std::size_t) const { return true; }
+  Acc begin(std::size_t) const { return {}; }
+  void pair_both(std::size_t i, const Neighbour& nb, Acc& ai, Acc& aj) const {
+    ai.s.insert(nb.j);
+    aj.s.insert(static_cast<std::uint32_t>(i));
+  }
+  void end(std::size_t i, Acc& a) const { out[i] = a.s; }
+};
 
 std::vector<Vec> random_set(unsigned seed) {
   std::mt19937 rng(seed);
@@ -45,14 +57,17 @@ void sort_and_build(NeighbourList& list, std::vector<Vec>& pos, bool parallel,
   list.build(pos, parallel, passive);
 }
 
-// The list's pairs against the brute force's for the same positions.
+// The list's pairs (a symmetric pass) and the cells' (a one-sided one, which gathers) against
+// the brute force's for the same positions.
 void expect_brute_force_pairs(const NeighbourList& list, const std::vector<Vec>& pos, bool periodic) {
-  std::vector<std::set<std::uint32_t>> fast(pos.size()), brute(pos.size());
-  for_each_pair(OpenMPPolicy{}, list, pos, Collect{fast});
+  std::vector<std::set<std::uint32_t>> fast(pos.size()), gathered(pos.size()), brute(pos.size());
+  for_each_pair(OpenMPPolicy{}, list, pos, CollectBoth{fast});
+  for_each_pair(OpenMPPolicy{}, list, pos, Collect{gathered});
   for_each_pair_brute_force(list, pos, Collect{brute});
   std::size_t pairs = 0;
   for (std::size_t i = 0; i < pos.size(); ++i) {
     EXPECT_EQ(fast[i], brute[i]) << "particle " << i;
+    EXPECT_EQ(gathered[i], brute[i]) << "particle " << i;
     pairs += brute[i].size();
   }
   EXPECT_GT(pairs, pos.size() * 10);  // the test is not vacuous
@@ -307,7 +322,7 @@ TEST(NeighbourList, LeavesOutPairsOfTwoPassiveParticles) {
   for (std::size_t i = 0; i < pos.size(); ++i) passive[i] = pos[i][0] < 0.3;
   list.build(pos, true, &passive);
   std::vector<std::set<std::uint32_t>> fast(pos.size()), brute(pos.size());
-  for_each_pair(OpenMPPolicy{}, list, pos, Collect{fast});
+  for_each_pair(OpenMPPolicy{}, list, pos, CollectBoth{fast});
   for_each_pair_brute_force(list, pos, Collect{brute});
   std::size_t left_out = 0;
   for (std::size_t i = 0; i < pos.size(); ++i) {
