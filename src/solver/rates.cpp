@@ -450,9 +450,12 @@ struct ForcePass {
   // The laminar term's weight without nu, -m_i (m_j 4 r.gradW/((rho_i+rho_j)(r^2+eta^2))), for
   // the implicit solve; a wall's (1 + beta) of Morris's extrapolation folded in.
   void store_viscous(std::size_t i, std::size_t j, double r2, double F, double inv_r2e, double factor, Acc& a) const {
+    store_weight(j, -p.mass[i] * factor * pair::laminar_factor(p.mass[j], 1.0, 1.0 / (p.rho[i] + p.rho[j]), r2, F, inv_r2e), a);
+  }
+  void store_weight(std::size_t j, double geo, Acc& a) const {
     if constexpr (Extras) {
       csr->col[a.x.k] = static_cast<std::uint32_t>(j);
-      csr->geo[a.x.k] = -p.mass[i] * factor * pair::laminar_factor(p.mass[j], 1.0, 1.0 / (p.rho[i] + p.rho[j]), r2, F, inv_r2e);
+      csr->geo[a.x.k] = geo;
       ++a.x.k;
     }
   }
@@ -536,9 +539,10 @@ struct ForcePass {
         ai.a += uij * (mj * lam);
         aj.a -= uij * (mi * lam);  // u_ji = -u_ij
       }
-    } else if constexpr (kOne) {
-      store_viscous(i, jd.j, r2, F, inv_r2e, 1.0, ai);
-      store_viscous(jd.j, i, r2, F, inv_r2e, 1.0, aj);
+    } else if constexpr (kOne) {  // (the same weight in both rows: the system is symmetric)
+      const double geo = -(mi * mj) * pair::laminar_factor(1.0, 1.0, inv_rho_sum, r2, F, inv_r2e);
+      store_weight(jd.j, geo, ai);
+      store_weight(i, geo, aj);
     }
     li.nu = std::max(li.nu, nu_ij);
     if (alpha > 0) {
