@@ -165,16 +165,26 @@ void for_each_pair_list(Policy, const NeighbourList& list, const std::vector<Vec
       cand[k] = j;
       k += static_cast<std::size_t>(r2 < support2);
     }
+    // (r, F and W in the SIMD lanes, kLanes accepted neighbours at a time: the square root and
+    // the kernel's division per pair cost a fraction of their scalar time there)
     Neighbour* nbs = nb.data();
-    for (std::size_t q = 0; q < k; ++q) {
-      const std::uint32_t j = cand[q];
-      nbs[q].j = j;
-      nbs[q].rij = list.separation(xi, pos[j]);
-      nbs[q].r2 = norm2(nbs[q].rij);
-      const double r = std::sqrt(nbs[q].r2);
-      nbs[q].r = r;
-      nbs[q].F = kernel.grad_factor(r);
-      nbs[q].W = detail::needs_kernel_value<Interaction>() ? kernel.W(r) : 0.0;
+    for (std::size_t q = 0; q < k; q += kLanes) {
+      const int count = static_cast<int>(std::min<std::size_t>(kLanes, k - q));
+      for (int l = 0; l < count; ++l) {
+        nbs[q + l].j = cand[q + l];
+        nbs[q + l].rij = list.separation(xi, pos[cand[q + l]]);
+      }
+      // lanes beyond count: a separation at the support (F = W = 0; never read)
+      const Lanes r2([&](int l) { return l < count ? norm2(nbs[q + l].rij) : support2; });
+      const Lanes r = vsqrt(r2);
+      const Lanes F = kernel.grad_factor(r);
+      const Lanes W = detail::needs_kernel_value<Interaction>() ? kernel.W(r) : Lanes(0.0);
+      for (int l = 0; l < count; ++l) {
+        nbs[q + l].r2 = r2[l];
+        nbs[q + l].r = r[l];
+        nbs[q + l].F = F[l];
+        nbs[q + l].W = W[l];
+      }
     }
     // i's accumulator in a local (j > i: no aliasing), so that it can stay in registers (and f,
     // the caller's copy of the interaction, for the same reason)
