@@ -16,6 +16,7 @@
 // viscosities lag the velocities (docs/VALIDATION.md, granular collapse).
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "solver/pair_physics.hpp"
 #include "solver/simulation.hpp"
@@ -29,6 +30,8 @@ void Simulation::implicit_viscosity(double dt, int picard) {
   unknown_.assign(n, 0);
   for (std::size_t i = 0; i < n; ++i) unknown_[i] = p_.kind[i] == Kind::Fluid && !phases[p_.phase[i]].frozen;
   ustar_ = p_.vel;
+  if (picard > 0 && csr_.with_nu)  // (the rows' weights include the viscosities they would re-evaluate)
+    throw std::logic_error("implicit_viscosity: Picard re-evaluations with rows built for numerics.implicit_picard = 0");
   // Picard: the viscosities of the solved velocities, and the solve again from u*.
   for (int k = 0; k <= picard; ++k) {
     if (k > 0) update_rheology();
@@ -59,7 +62,7 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
     for (std::size_t k = A.offset[i], e = A.offset[i] + A.used[i]; k < e; ++k) {
       const std::size_t j = A.col[k];
       const bool fj = p.kind[j] == Kind::Fluid;
-      const double w = dt * (fj ? pair_viscosity(phases, p, i, j) : nu_i) * A.geo[k];
+      const double w = A.with_nu ? dt * A.geo[k] : dt * (fj ? pair_viscosity(phases, p, i, j) : nu_i) * A.geo[k];
       diag += w;
       if (unknown_[j]) {
         A.val[k] = w;

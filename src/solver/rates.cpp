@@ -449,8 +449,10 @@ struct ForcePass {
   }
   // The laminar term's weight without nu, -m_i (m_j 4 r.gradW/((rho_i+rho_j)(r^2+eta^2))), for
   // the implicit solve; a wall's (1 + beta) of Morris's extrapolation folded in.
+  // (a wall's weight; with csr->with_nu times the fluid particle's own nu, as the solve takes it)
   void store_viscous(std::size_t i, std::size_t j, double r2, double F, double inv_r2e, double factor, Acc& a) const {
-    store_weight(j, -p.mass[i] * factor * pair::laminar_factor(p.mass[j], 1.0, 1.0 / (p.rho[i] + p.rho[j]), r2, F, inv_r2e), a);
+    const double nu = csr->with_nu ? out.eta[i] / p.rho[i] : 1.0;
+    store_weight(j, -p.mass[i] * factor * nu * pair::laminar_factor(p.mass[j], 1.0, 1.0 / (p.rho[i] + p.rho[j]), r2, F, inv_r2e), a);
   }
   void store_weight(std::size_t j, double geo, Acc& a) const {
     if constexpr (Extras) {
@@ -540,7 +542,7 @@ struct ForcePass {
         aj.a -= uij * (mi * lam);  // u_ji = -u_ij
       }
     } else if constexpr (kOne) {  // (the same weight in both rows: the system is symmetric)
-      const double geo = -(mi * mj) * pair::laminar_factor(1.0, 1.0, inv_rho_sum, r2, F, inv_r2e);
+      const double geo = -(mi * mj) * pair::laminar_factor(1.0, csr->with_nu ? nu_ij : 1.0, inv_rho_sum, r2, F, inv_r2e);
       store_weight(jd.j, geo, ai);
       store_weight(i, geo, aj);
     }
@@ -767,6 +769,9 @@ void Simulation::compute_rates(double /*t*/) {
         if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, c);
         else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, c);
       }
+      // Without Picard re-evaluations every solve uses this evaluation's viscosities: the rows
+      // then carry nu_ij geo, and the assembly computes no pair viscosity.
+      csr_.with_nu = cfg_.implicit_picard == 0;
       csr_.offset.resize(n + 1);
       csr_.offset[0] = 0;
       for (std::size_t i = 0; i < n; ++i)
