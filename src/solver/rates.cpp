@@ -447,9 +447,9 @@ struct ForcePass {
       if (csr) a.x.k = csr->offset[i];
     return a;
   }
-  // The laminar term's weight without nu, -m_i (m_j 4 r.gradW/((rho_i+rho_j)(r^2+eta^2))), for
-  // the implicit solve; a wall's (1 + beta) of Morris's extrapolation folded in.
-  // (a wall's weight; with csr->with_nu times the fluid particle's own nu, as the solve takes it)
+  // A wall's laminar weight for the implicit solve, -m_i (m_j 4 r.gradW/((rho_i+rho_j)(r^2+eta^2))),
+  // with (1 + beta) of Morris's extrapolation folded in; with csr->with_nu also times the fluid
+  // particle's own nu, the wall pair's viscosity in the solve. (Fluid pairs: fluid_terms.)
   void store_viscous(std::size_t i, std::size_t j, double r2, double F, double inv_r2e, double factor, Acc& a) const {
     const double nu = csr->with_nu ? out.eta[i] / p.rho[i] : 1.0;
     store_weight(j, -p.mass[i] * factor * nu * pair::laminar_factor(p.mass[j], 1.0, 1.0 / (p.rho[i] + p.rho[j]), r2, F, inv_r2e), a);

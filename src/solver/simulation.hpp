@@ -56,8 +56,8 @@ struct StepTimings {
 
 // The neighbours of the implicit viscous system (implicit_viscosity.cpp), written by the force
 // pass: for fluid particle i, entries offset[i] .. offset[i] + used[i] hold the neighbour j and
-// the laminar weight without nu (geo; with with_nu, times nu_ij), and after assembly the matrix entry dt nu_ij geo (val, 0
-// for a known velocity); diag and rhs per particle.
+// the laminar weight without nu (geo; with with_nu, times nu_ij), and after assembly the matrix
+// entry dt nu_ij geo (val, 0 for a known velocity); diag and rhs per particle.
 struct ViscousCSR {
   bool with_nu = false;  // geo already carries the pair viscosity nu_ij (no Picard re-evaluation)
   std::vector<std::size_t> offset;
