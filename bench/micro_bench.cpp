@@ -1,7 +1,8 @@
 // Micro-benchmarks (Google Benchmark): the cell sort and neighbour-list rebuild, the pair loop's
 // own cost (the list walk with a counting interaction, with and without the kernel values), one rate
 // evaluation (density and force loops), one whole symplectic step, on the dam-break case at
-// dx = L/40.
+// dx = L/40 with the repulsive walls and no density diffusion it had until 2026-12-18 (figures
+// comparable with those recorded).
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -16,7 +17,8 @@ namespace {
 Simulation& dambreak() {
   static Simulation sim(load_case(std::string(SEDSPH_CASES_DIR) + "/dambreak_koshizuka.toml",
                                   {"numerics.dx=0.00365", "fluid.0.min=[0.001825,0.001825]",
-                                   "fluid.0.max=[0.147825,0.293825]"}));
+                                   "fluid.0.max=[0.147825,0.293825]", "boundary.method=\"repulsive\"",
+                                   "numerics.density_diffusion=\"none\""}));
   return sim;
 }
 void counters(benchmark::State& st, const Simulation& sim) {

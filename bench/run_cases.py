@@ -19,7 +19,11 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 CASES_DIR = os.path.join(HERE, "..", "cases")
 BENCH = os.path.join(HERE, "cases")
-L40 = ["numerics.dx=0.00365", "fluid.0.min=[0.001825,0.001825]", "fluid.0.max=[0.147825,0.293825]"]
+# The Koshizuka-Oka case at L/40 with the repulsive walls and no density diffusion it had until
+# 2026-12-18 (it now ships with pressure-extrapolated walls and Fourtakas diffusion), so that its
+# figures stay comparable with those recorded before.
+L40 = ["numerics.dx=0.00365", "fluid.0.min=[0.001825,0.001825]", "fluid.0.max=[0.147825,0.293825]",
+       'boundary.method="repulsive"', 'numerics.density_diffusion="none"']
 SW10 = ["numerics.dx=0.01", "fluid.0.min=[0.005,0.005]", "fluid.0.max=[5.995,0.105]",
         "fluid.1.min=[0.005,0.105]", "fluid.1.max=[3.005,0.455]"]
 

@@ -15,7 +15,7 @@ foreach(src ${VALIDATION_SOURCES})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE sedsph_lib GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE SEDSPH_CASES_DIR="${CMAKE_SOURCE_DIR}/cases"
-    SEDSPH_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data")
+    SEDSPH_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data" SEDSPH_REPO_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
   add_test(NAME validation_${name} COMMAND ${name})
 endforeach()
 
