@@ -291,6 +291,8 @@ Config build_config(const toml::table& top, const std::string& file) {
     cfg.implicit_tolerance = r.number("implicit_tolerance", 1e-6, 1e-14, 1e-2);
     cfg.implicit_picard = static_cast<int>(r.integer("implicit_picard", 1, 0, 20));
     cfg.implicit_viscous_factor = r.number("implicit_viscous_factor", 8.0, 0.0, 1e6);
+    cfg.implicit_scope = r.choice<ImplicitScope>("implicit_scope", ImplicitScope::All,
+                                                 {{"all", ImplicitScope::All}, {"sediment", ImplicitScope::Sediment}});
     cfg.yield_term = r.choice<YieldTerm>("yield_term", YieldTerm::PairViscosity,
                                          {{"pair_viscosity", YieldTerm::PairViscosity},
                                           {"stress_divergence", YieldTerm::StressDivergence}});
@@ -499,6 +501,7 @@ std::string to_toml(const Config& c) {
                                     {"implicit_tolerance", c.implicit_tolerance},
                                     {"implicit_picard", c.implicit_picard},
                                     {"implicit_viscous_factor", c.implicit_viscous_factor},
+                                    {"implicit_scope", c.implicit_scope == ImplicitScope::Sediment ? "sediment" : "all"},
                                     {"yield_term", c.yield_term == YieldTerm::StressDivergence ? "stress_divergence" : "pair_viscosity"}});
   const char* method = c.boundary == BoundaryMethod::Repulsive ? "repulsive"
                        : c.boundary == BoundaryMethod::Dynamic ? "dynamic" : "extrapolated";

@@ -14,6 +14,9 @@ enum class ContinuityForm { Grenier, Classic };
 // Pressure term of the momentum equation: Grenier's (P_i+P_j)/(rho_i rho_j), the partner of his
 // continuity form, or the symmetric P_i/rho_i^2 + P_j/rho_j^2 printed as the paper's P-10.
 enum class PressureForm { Grenier, Symmetric };
+// Which viscous pairs the implicit update takes: all, or only those with a sediment particle (the
+// pairs between Newtonian phases, and their walls, then stay explicit with their own bound on dt).
+enum class ImplicitScope { All, Sediment };
 enum class ViscousUpdate { Explicit, Implicit };
 enum class BoundaryMethod { Repulsive, Dynamic, Extrapolated };
 enum class DensityDiffusion { None, MolteniColagrossi, Fourtakas };
@@ -106,6 +109,7 @@ struct Config {
   double implicit_tolerance = 1e-6;  // relative residual of the implicit viscous solve
   int implicit_picard = 1;           // re-evaluations of the viscosity from the solved velocities
   double implicit_viscous_factor = 8;  // implicit: dt <= this x the explicit viscous bound (0 -> no bound)
+  ImplicitScope implicit_scope = ImplicitScope::All;
   // [boundary]
   BoundaryMethod boundary = BoundaryMethod::Repulsive;
   double swl = std::numeric_limits<double>::quiet_NaN();  // still-water level for eps(z); NaN -> eps(z)=1

@@ -27,8 +27,15 @@ void Simulation::implicit_viscosity(double dt, int picard) {
   const auto t_start = std::chrono::steady_clock::now();
   const std::size_t n = p_.size();
   const auto& phases = phases_;
+  // The unknowns: fluid particles not frozen, and with numerics.implicit_scope = "sediment" only
+  // those with a pair in the scope (a row without one is u = u*: the rest of the water).
+  const bool all = cfg_.implicit_scope == ImplicitScope::All;
   unknown_.assign(n, 0);
-  for (std::size_t i = 0; i < n; ++i) unknown_[i] = p_.kind[i] == Kind::Fluid && !phases[p_.phase[i]].frozen;
+  rows_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    unknown_[i] = p_.kind[i] == Kind::Fluid && !phases[p_.phase[i]].frozen && (all || csr_.used[i] > 0);
+    if (unknown_[i]) rows_.push_back(static_cast<std::uint32_t>(i));
+  }
   ustar_ = p_.vel;
   if (picard > 0 && csr_.with_nu)  // (the rows' weights include the viscosities they would re-evaluate)
     throw std::logic_error("implicit_viscosity: Picard re-evaluations with rows built for numerics.implicit_picard = 0");
@@ -49,13 +56,15 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
   // Below this size a conjugate-gradient iteration is a few microseconds: threads would cost more
   // in start-up and barriers (and much more on an oversubscribed machine) than they save.
   constexpr std::size_t kParallelRows = 20000;
-  const bool parallel = !serial_ && n >= kParallelRows;
+  const std::vector<std::uint32_t>& rows = rows_;
+  const std::size_t nr = rows.size();
+  const bool parallel = !serial_ && nr >= kParallelRows;
   A.val.resize(A.geo.size());
   A.diag.resize(n);
   A.rhs.resize(n);
 #pragma omp parallel for schedule(static) if (parallel)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!unknown_[i]) continue;
+  for (std::size_t r = 0; r < nr; ++r) {
+    const std::size_t i = rows[r];
     double diag = p.mass[i];
     Vec rhs = ustar_[i] * p.mass[i];
     const double nu_i = p.eta[i] / p.rho[i];  // a wall's pair viscosity: the fluid's own
@@ -75,16 +84,17 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
     A.rhs[i] = rhs;
   }
 
-  // Preconditioned conjugate gradients, one per velocity component, sharing the products.
+  // Preconditioned conjugate gradients, one per velocity component, sharing the products, over the
+  // unknowns' rows. The vectors that the products gather (x, d) are 0 at the known velocities.
   cg_x_.assign(n, Vec{});
-  cg_r_.assign(n, Vec{});
-  cg_z_.assign(n, Vec{});
   cg_d_.assign(n, Vec{});
-  cg_q_.assign(n, Vec{});
+  cg_r_.resize(n);
+  cg_z_.resize(n);
+  cg_q_.resize(n);
   auto apply = [&](const std::vector<Vec>& x, std::vector<Vec>& y) {
 #pragma omp parallel for schedule(static) if (parallel)
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!unknown_[i]) { y[i] = Vec{}; continue; }
+    for (std::size_t r = 0; r < nr; ++r) {
+      const std::size_t i = rows[r];
       Vec s = x[i] * A.diag[i];
       for (std::size_t k = A.offset[i], e = A.offset[i] + A.used[i]; k < e; ++k) s -= x[A.col[k]] * A.val[k];
       y[i] = s;
@@ -92,20 +102,18 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
   };
   constexpr int D = kDim;
   double bb[D] = {}, mm = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (unknown_[i]) {
-      cg_x_[i] = p.vel[i];  // the explicit velocity or the previous Picard solution
-      for (int c = 0; c < D; ++c) bb[c] += A.rhs[i][c] * A.rhs[i][c];
-      mm += p.mass[i] * p.mass[i];
-    }
+  for (const std::size_t i : rows) {
+    cg_x_[i] = p.vel[i];  // the explicit velocity or the previous Picard solution
+    for (int c = 0; c < D; ++c) bb[c] += A.rhs[i][c] * A.rhs[i][c];
+    mm += p.mass[i] * p.mass[i];
+  }
   // Converged when |r| <= tol |b|, or below the round-off of a velocity of 1e-12 c0 (still fluid).
   const double floor = 1e-12 * c0_ * std::sqrt(mm);
   double target[D];
   for (int c = 0; c < D; ++c) target[c] = cfg_.implicit_tolerance * std::sqrt(bb[c]) + floor;
   apply(cg_x_, cg_q_);
   double rz[D] = {}, rr[D] = {};
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!unknown_[i]) continue;
+  for (const std::size_t i : rows) {
     cg_r_[i] = A.rhs[i] - cg_q_[i];
     cg_z_[i] = cg_r_[i] * (1.0 / A.diag[i]);
     cg_d_[i] = cg_z_[i];
@@ -121,14 +129,14 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
     apply(cg_d_, cg_q_);
     double dq[D] = {};
 #pragma omp parallel for reduction(+ : dq[:D]) schedule(static) if (parallel)
-    for (std::size_t i = 0; i < n; ++i)
-      for (int c = 0; c < D; ++c) dq[c] += cg_d_[i][c] * cg_q_[i][c];
+    for (std::size_t r = 0; r < nr; ++r)
+      for (int c = 0; c < D; ++c) dq[c] += cg_d_[rows[r]][c] * cg_q_[rows[r]][c];
     double alpha[D];
     for (int c = 0; c < D; ++c) alpha[c] = done[c] || dq[c] <= 0 ? 0.0 : rz[c] / dq[c];
     double rz_new[D] = {}, rr_new[D] = {};
 #pragma omp parallel for reduction(+ : rz_new[:D], rr_new[:D]) schedule(static) if (parallel)
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!unknown_[i]) continue;
+    for (std::size_t r = 0; r < nr; ++r) {
+      const std::size_t i = rows[r];
       for (int c = 0; c < D; ++c) {
         cg_x_[i][c] += alpha[c] * cg_d_[i][c];
         cg_r_[i][c] -= alpha[c] * cg_q_[i][c];
@@ -144,11 +152,10 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
       rz[c] = rz_new[c];
     }
 #pragma omp parallel for schedule(static) if (parallel)
-    for (std::size_t i = 0; i < n; ++i)
-      for (int c = 0; c < D; ++c) cg_d_[i][c] = cg_z_[i][c] + beta[c] * cg_d_[i][c];
+    for (std::size_t r = 0; r < nr; ++r)
+      for (int c = 0; c < D; ++c) cg_d_[rows[r]][c] = cg_z_[rows[r]][c] + beta[c] * cg_d_[rows[r]][c];
   }
-  for (std::size_t i = 0; i < n; ++i)
-    if (unknown_[i]) p.vel[i] = cg_x_[i];
+  for (const std::size_t i : rows) p.vel[i] = cg_x_[i];
   timings_.viscous_iterations += it;
   ++timings_.viscous_solves;
   if (!all_done()) ++timings_.viscous_unconverged;

@@ -279,6 +279,7 @@ struct ForcePass {
   // Copies of the constants that the fluid pair function reads: members by value, so that on the
   // pair loop's copy of the pass they stay in registers (core/pair_loop.hpp).
   bool continuity_grenier = cfg.continuity == ContinuityForm::Grenier;
+  bool implicit_all = cfg.implicit_scope == ImplicitScope::All;  // else only pairs with a sediment particle
   bool pressure_grenier = cfg.pressure_gradient == PressureForm::Grenier;
   bool sps_on = cfg.sps;
   DensityDiffusion diffusion = cfg.diffusion;
@@ -470,6 +471,10 @@ struct ForcePass {
   double continuity(std::size_t i, std::size_t j, double ur, double F) const {
     return continuity(p.rho[i], p.mass[j], in.inv_rho[j], ur, F);
   }
+  // Whether the implicit update takes a pair's laminar term (else it is in the forces here).
+  bool implicit_pair(const PhaseData& a, const PhaseData& b) const {
+    return implicit_viscosity && (implicit_all || a.sediment || b.sediment);
+  }
 
   // Each pair once (core/pair_loop.hpp): between fluid particles both sides' terms from the
   // pair's shared factors (each term is m_j X_ij for i and m_i X_ji for j); with a boundary
@@ -529,13 +534,13 @@ struct ForcePass {
       if (interface) R = pair::interface_term(interface_k, pi.rho0, pj.rho0, si.press, jd.press(), inv_rho_ij);
     S fr = pressure_grenier ? pair::pressure_factor_grenier(1.0, si.press, jd.press(), inv_rho_ij, R, F)
                             : pair::pressure_factor(1.0, si.p_rho2, jd.p_rho2(), R, F);
-    // pair viscosity (MODEL.md §6); with the implicit update the laminar term is left to
-    // Simulation::implicit_viscosity and sets no time-step bound
+    // pair viscosity (MODEL.md §6); with the implicit update the laminar term of the pairs in its
+    // scope is left to Simulation::implicit_viscosity
     double nu_ij;
     if constexpr (Mix == PhaseMix::OneNewtonian) nu_ij = pi.nu;  // = the mean of two equal values
     else if constexpr (Mix == PhaseMix::OneHBP) nu_ij = sediment_pair_viscosity(out, i, jd.j);
     else nu_ij = pair_viscosity(phases, out, i, jd.j);
-    if (!implicit_viscosity) {
+    if (!implicit_pair(pi, pj)) {
       if (nu_ij > 0) {  // (an inviscid phase, nu = 0, skips the term)
         const S lam = pair::laminar_factor(1.0, nu_ij, inv_rho_sum, r2, F, inv_r2e);
         ai.a += uij * (mj * lam);
@@ -624,6 +629,8 @@ struct ForcePass {
       }
     }
     const double nu_i = out.eta[i] * in.inv_rho[i];
+    const PhaseData& ph_i = phases[p.phase[i]];
+    const bool wall_implicit = implicit_pair(ph_i, ph_i);  // (the wall mirrors the fluid particle)
     Vec uj = p.vel[j];
     if constexpr (Extras) {
       if (extrapolated_bc) {
@@ -649,10 +656,10 @@ struct ForcePass {
       if (p.no_slip[j]) {
         const double beta = no_slip_ratio(p, j, rij, cfg.dx);
         uj = p.vel[j] + (p.vel[j] - p.vel[i]) * beta;
-        if (implicit_viscosity) store_viscous(i, j, r2, F, inv_r2e, 1.0 + beta, a);
+        if (wall_implicit) store_viscous(i, j, r2, F, inv_r2e, 1.0 + beta, a);
       }
     } else {  // dynamic boundary particle: pressure like a fluid particle
-      if (implicit_viscosity && p.no_slip[j]) store_viscous(i, j, r2, F, inv_r2e, 1.0, a);
+      if (wall_implicit && p.no_slip[j]) store_viscous(i, j, r2, F, inv_r2e, 1.0, a);
       const double rhoi = p.rho[i], rhoj = p.rho[j];
       double fr = pair::pressure_factor(p.mass[j], in.p_rho2[i], in.p_rho2[j], 0.0, F);
       if (cfg.artificial_alpha > 0) {
@@ -663,7 +670,7 @@ struct ForcePass {
       a.drho += continuity(i, j, ur, F);
     }
     if (p.no_slip[j]) {
-      if (!implicit_viscosity)
+      if (!wall_implicit)
         a.a += (p.vel[i] - uj) * pair::laminar_factor(p.mass[j], nu_i, 1.0 / (p.rho[i] + p.rho[j]), r2, F, inv_r2e);
       // a no-slip wall carries the fluid's own yield stress (a mirror, as it carries its density):
       // m_j (tau_i/rho_i^2 + tau_i/rho_i^2) . grad W
@@ -854,6 +861,11 @@ void Simulation::compute_rates(double /*t*/) {
   // (Picard): numerics.implicit_viscous_factor times the explicit bound keeps that lag small.
   const double visc_factor = cfg_.viscous_update == ViscousUpdate::Implicit ? cfg_.implicit_viscous_factor : 1.0;
   bounds_.viscous = numax > 0 && visc_factor > 0 ? visc_factor * 0.125 * h * h / numax : HUGE_VAL;
+  // The pairs outside the implicit update's scope (between Newtonian phases, whose nu is a
+  // constant of each phase) keep the explicit bound itself.
+  if (cfg_.viscous_update == ViscousUpdate::Implicit && cfg_.implicit_scope == ImplicitScope::Sediment)
+    for (const PhaseData& ph : phases_)
+      if (!ph.sediment && ph.nu > 0) bounds_.viscous = std::min(bounds_.viscous, 0.125 * h * h / ph.nu);
   timings_.pairs += all.pairs;
   ++timings_.evaluations;
   timings_.rates += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();

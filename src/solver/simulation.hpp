@@ -191,6 +191,7 @@ class Simulation {
   // implicit viscous solve: neighbour counts, unknown mask, rows, conjugate-gradient vectors
   std::vector<std::uint32_t> neighbour_count_;
   std::vector<std::uint8_t> unknown_;
+  std::vector<std::uint32_t> rows_;  // the unknowns' indices
   ViscousCSR csr_;
   std::vector<Vec> ustar_, cg_x_, cg_r_, cg_z_, cg_d_, cg_q_;
 };

@@ -14,7 +14,8 @@
 using namespace sedsph;
 
 namespace {
-Config patch(const std::string& second_phase, const std::string& update, double sand_mu0 = 0.5) {
+Config patch(const std::string& second_phase, const std::string& update, double sand_mu0 = 0.5,
+             const std::string& scope = "all") {
   std::string t = R"(
 [run]
 end_time = 1.0
@@ -29,6 +30,7 @@ dx = 0.02
 sound_speed = 10.0
 viscous_update = ")" + update + R"("
 implicit_tolerance = 1e-12
+implicit_scope = ")" + scope + R"("
 [[phase]]
 name = "water"
 rho0 = 1000.0
@@ -119,4 +121,63 @@ TEST(ImplicitViscosity, EigenmodeDecaysByTheBackwardEulerFactorOfTheExplicitRate
   EXPECT_LT(worst_rate, 0.05) << "explicit Morris rate vs nu k^2 (k h = " << k * ex.config().h() << ")";
   std::printf("eigenmode k h = %.3f: explicit rate / (nu k^2) within %.2f %%, implicit factor within %.1e of 1/(1+dt lambda)\n",
               k * ex.config().h(), 100 * worst_rate, worst_factor);
+}
+
+// numerics.implicit_scope = "sediment": the pairs between water particles keep their laminar term
+// in the forces (the same as the explicit update's), only the pairs with a sand particle go to the
+// solve, which conserves momentum and dissipates as before and leaves the water away from the sand
+// at u* exactly.
+TEST(ImplicitViscosity, SedimentScopeKeepsWaterPairsExplicit) {
+  Simulation ex(patch("sand", "explicit", 50.0));
+  Simulation im(patch("sand", "implicit", 50.0, "sediment"));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  ASSERT_EQ(ex.particles().size(), im.particles().size());
+  for (std::size_t i = 0; i < ex.particles().size(); ++i) {
+    const Vec v{{u(rng), u(rng)}};
+    ex.particles().vel[i] = v;
+    im.particles().vel[i] = v;
+  }
+  ex.compute_rates(0.0);
+  im.compute_rates(0.0);
+  const Particles& pe = ex.particles();
+  const Particles& p = im.particles();
+  const double reach = 2 * im.config().h();  // the kernel's support
+  auto far_water = [&](std::size_t i) { return p.is_fluid(i) && p.phase[i] == 0 && p.pos[i][0] < 0.5 - reach - 1e-9; };
+  double amax = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) amax = std::max(amax, norm(pe.acc[i]));
+  int n_far = 0, n_sand_differs = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    ASSERT_EQ(p.id[i], pe.id[i]);
+    if (far_water(i)) {
+      ++n_far;
+      for (int c = 0; c < kDim; ++c) EXPECT_NEAR(p.acc[i][c], pe.acc[i][c], 1e-12 * amax) << "water particle " << i;
+    } else if (p.is_fluid(i) && p.phase[i] == 1 && norm(p.acc[i] - pe.acc[i]) > 1e-6 * amax) {
+      ++n_sand_differs;  // the sand's laminar term left to the solve
+    }
+  }
+  ASSERT_GT(n_far, 100);
+  EXPECT_GT(n_sand_differs, 100);
+  Vec m0, m1;
+  double s0 = 0, ke0 = 0, ke1 = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    m0 += p.vel[i] * p.mass[i];
+    s0 += p.mass[i] * norm(p.vel[i]);
+    ke0 += 0.5 * p.mass[i] * norm2(p.vel[i]);
+  }
+  const std::vector<Vec> before = p.vel;
+  im.implicit_viscosity(1.0, 0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    m1 += p.vel[i] * p.mass[i];
+    ke1 += 0.5 * p.mass[i] * norm2(p.vel[i]);
+    if (far_water(i)) {
+      EXPECT_EQ(p.vel[i][0], before[i][0]);
+      EXPECT_EQ(p.vel[i][1], before[i][1]);
+    }
+  }
+  for (int c = 0; c < kDim; ++c) EXPECT_NEAR(m1[c], m0[c], 1e-9 * s0) << "component " << c;
+  EXPECT_LT(ke1, ke0);
+  std::printf("implicit_scope = sediment: %d water particles away from the sand with the explicit forces to 1e-12, "
+              "%d sand particles without their laminar term; one solve: kinetic energy %.1f -> %.1f J/m\n",
+              n_far, n_sand_differs, ke0, ke1);
 }

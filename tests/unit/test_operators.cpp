@@ -382,7 +382,9 @@ void check_lanes_equal_lists(const Config& cfg) {
         EXPECT_NEAR(a.xsph[i][0], b.xsph[i][0], 1e-12 * xmax);
         EXPECT_NEAR(a.xsph[i][1], b.xsph[i][1], 1e-12 * xmax);
       }
-      if (b.rheology_fields) EXPECT_NEAR(a.sps[i].xz, b.sps[i].xz, 1e-12 * smax + 1e-300);
+      if (b.rheology_fields) {
+        EXPECT_NEAR(a.sps[i].xz, b.sps[i].xz, 1e-12 * smax + 1e-300);
+      }
     }
     lanes.step();
     lists.step();
