@@ -250,14 +250,14 @@ enum class PhaseMix { OneNewtonian, OneHBP, Many };
 // out.sps the SPS stress that the next evaluation uses, as DualSPHysics does; the gradient pass
 // is then not needed.
 // Extras (the implicit viscous update, shifting or pressure-extrapolated walls): the accumulator
-// carries those options' sums; Xsph (XSPH, or Extras): it carries the XSPH sum. Without either
-// it is 24 bytes (40 with XSPH): the time-step data are not in it (Local).
+// carries those options' sums; Xsph (XSPH or shifting): it carries the XSPH sum, and with Extras
+// shifting's. Without either it is 24 bytes (40 with XSPH): the time-step data are not in it (Local).
 enum class FusedSums { None, Strain, Gradient };
 template <PhaseMix Mix, FusedSums Fused, bool Extras, bool Xsph>
 struct ForcePass {
   static constexpr bool FusedSps = Fused != FusedSums::None;
   // W itself (not its gradient) enters only XSPH and shifting
-  static constexpr bool kNeedsKernelValue = Xsph || Extras;
+  static constexpr bool kNeedsKernelValue = Xsph;  // (a case with shifting has Xsph)
   const Particles& p;
   const std::vector<PhaseData>& phases;
   const Config& cfg;
@@ -327,8 +327,11 @@ struct ForcePass {
   struct ExtraSums {
     double drho_wall = 0;  // pressure-extrapolated walls: continuity with the wall
     std::size_t k = 0;     // implicit viscosity: the next free entry of the particle's CSR row
-    Vec gradc;             // numerics.shifting: the gradient of the particle concentration, with the tensile term
-    double divr = 0;       // numerics.shifting: div r = -sum_j V_j r_ij . grad W (kDim inside the fluid)
+  };
+  struct NoShift {};
+  struct ShiftSums {       // numerics.shifting (a case with it has Extras and Xsph)
+    Vec gradc;             // the gradient of the particle concentration, with the tensile term
+    double divr = 0;       // div r = -sum_j V_j r_ij . grad W (kDim inside the fluid)
   };
   // What the neighbours add to a particle: the array that the pair loop keeps per particle
   // (S = double), or kLanes particles' terms in the pair loop's lanes (S = Lanes).
@@ -337,6 +340,7 @@ struct ForcePass {
     VecT<kDim, S> a; S drho = 0;
     [[no_unique_address]] std::conditional_t<Xsph, VecT<kDim, S>, NoXsph> xsph;
     [[no_unique_address]] std::conditional_t<Extras, ExtraSums, NoExtras> x;
+    [[no_unique_address]] std::conditional_t<Extras && Xsph, ShiftSums, NoShift> shift;
     [[no_unique_address]] std::conditional_t<Fused == FusedSums::Gradient, GradientOnlySumsT<S>,
                                              std::conditional_t<FusedSps, StrainSumsT<S>, NoGradient>> grad;
   };
@@ -586,13 +590,13 @@ struct ForcePass {
       ai.drho += pair::density_diffusion(delta_h_c0, mj * inv_rho_j, dij, r2, F, inv_r2e);
       aj.drho += pair::density_diffusion(delta_h_c0, mi * inv_rho_i, dji, r2, F, inv_r2e);
     }
-    if constexpr (Extras) {
+    if constexpr (Extras && Xsph) {
       if (inv_w_dx > 0) {
         const Vec g = rij * (F * shift_weight(nb.W));
-        ai.x.gradc += g * (mj * inv_rho_j);
-        aj.x.gradc -= g * (mi * inv_rho_i);  // grad_j W_ji = -grad_i W_ij
-        ai.x.divr -= r2 * F * mj * inv_rho_j;
-        aj.x.divr -= r2 * F * mi * inv_rho_i;
+        ai.shift.gradc += g * (mj * inv_rho_j);
+        aj.shift.gradc -= g * (mi * inv_rho_i);  // grad_j W_ji = -grad_i W_ij
+        ai.shift.divr -= r2 * F * mj * inv_rho_j;
+        aj.shift.divr -= r2 * F * mi * inv_rho_i;
       }
     }
     if constexpr (Xsph) {
@@ -621,11 +625,11 @@ struct ForcePass {
     const double ur = dot(uij, rij);
     l.sigma = std::max(l.sigma, std::fabs(ur) * inv_r2e);
     // fluid i, boundary j
-    if constexpr (Extras) {
+    if constexpr (Extras && Xsph) {
       if (inv_w_dx > 0) {  // walls count in the concentration: no shift into them
         const double Vj = wall_volume(j);
-        a.x.gradc += rij * (F * shift_weight(nb.W) * Vj);
-        a.x.divr -= r2 * F * Vj;
+        a.shift.gradc += rij * (F * shift_weight(nb.W) * Vj);
+        a.shift.divr -= r2 * F * Vj;
       }
     }
     const double nu_i = out.eta[i] * in.inv_rho[i];
@@ -711,7 +715,7 @@ struct ForcePass {
       // (not at a free surface, where div r falls below kDim - 0.5, as Lee et al. 2008 detect it:
       // there the shift would push the particle out of the fluid)
       if constexpr (Extras)
-        if (inv_w_dx > 0 && a.x.divr > kDim - 0.5) out.xsph[i] -= a.x.gradc * (cfg.shifting * h * norm(p.vel[i]));
+        if (inv_w_dx > 0 && a.shift.divr > kDim - 0.5) out.xsph[i] -= a.shift.gradc * (cfg.shifting * h * norm(p.vel[i]));
     }
   }
 };
@@ -818,8 +822,10 @@ void Simulation::compute_rates(double /*t*/) {
     };
     const bool extras = force_pass_extras();
     auto force_pass = [&](auto mix, auto fused) {
-      if (extras) force_pass_with(mix, fused, std::true_type{}, std::true_type{});  // (its accumulator is large anyway)
-      else if (cfg_.xsph > 0) force_pass_with(mix, fused, std::false_type{}, std::true_type{});
+      const bool xsph = cfg_.xsph > 0 || cfg_.shifting > 0;  // (shifting's sums are in the XSPH variant)
+      if (extras && xsph) force_pass_with(mix, fused, std::true_type{}, std::true_type{});
+      else if (extras) force_pass_with(mix, fused, std::true_type{}, std::false_type{});
+      else if (xsph) force_pass_with(mix, fused, std::false_type{}, std::true_type{});
       else force_pass_with(mix, fused, std::false_type{}, std::false_type{});
     };
     using One = std::integral_constant<PhaseMix, PhaseMix::OneNewtonian>;
