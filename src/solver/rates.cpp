@@ -23,7 +23,22 @@ namespace {
 // Sums of the velocity gradient (MODEL.md §5): G_i = sum V_j (u_j - u_i) (x) grad_i W, the
 // renormalisation moment M, the kernel sums of the concentration C (P-21) and the neighbour count.
 // Shared by the gradient pass and by the force pass when it carries the lagged SPS stress.
-struct GradientSums { Tensor2 G; SymTensor M, My; double wsum = 0, wsed = 0; std::uint32_t count = 0; };
+// The moments (M, My) only in the pass of a case that reads them (Moments): without them the
+// accumulator that each pair's second side writes to is half the size.
+template <int> struct NoMoment {};
+template <bool Moments>
+struct GradientSumsT {
+  Tensor2 G;
+  [[no_unique_address]] std::conditional_t<Moments, SymTensor, NoMoment<0>> M;
+  [[no_unique_address]] std::conditional_t<Moments, SymTensor, NoMoment<1>> My;
+  double wsum = 0, wsed = 0;
+  std::uint32_t count = 0;
+};
+template <class S> inline constexpr bool kIsGradientSums = false;
+template <bool M> inline constexpr bool kIsGradientSums<GradientSumsT<M>> = true;
+// whether a sums type carries the renormalisation moment M (the force pass's do, for the lagged SPS)
+template <class S> inline constexpr bool kHasMoment = true;
+template <> inline constexpr bool kHasMoment<GradientSumsT<false>> = false;
 // The force pass's share for the lagged SPS stress (water only): the gradient and its moment,
 // when the gradient is renormalised; without that, the three sums of its symmetric part are all
 // that the SPS stress and the shear rate read (D.xz = G.xz + G.zx: one sum fewer, and no moment).
@@ -51,7 +66,8 @@ struct VelocityGradient {
   // A pair of fluid particles, both sides' sums from the pair's shared terms: for j the same
   // u_j - u_i and r_ij (both signs flip), with V_i. Counts and concentration sums only into
   // GradientSums (not into the force pass's sums for the lagged SPS stress).
-  [[gnu::always_inline]] void fluid_pair(std::size_t i, const Neighbour& nb, GradientSums& ai, GradientSums& aj) const {
+  template <bool M>
+  [[gnu::always_inline]] void fluid_pair(std::size_t i, const Neighbour& nb, GradientSumsT<M>& ai, GradientSumsT<M>& aj) const {
     fluid_pair(i, p.mass[i] / p.rho[i], p.vel[i], nb, ai, aj);
   }
   // ... with i's volume m_i/rho_i and velocity given (read once per particle by the caller)
@@ -63,8 +79,9 @@ struct VelocityGradient {
     const double F = nb.F;
     const double Vj = p.mass[j] / p.rho[j];
     gradient_terms(Vi, Vj, p.vel[j] - ui, rij, F, ai, aj);
-    if constexpr (std::is_same_v<Sums, GradientSums>) {
-      if (yield_moment) { add_moment(ai.My, rij, F * Vj); add_moment(aj.My, rij, F * Vi); }
+    if constexpr (kIsGradientSums<Sums>) {
+      if constexpr (kHasMoment<Sums>)
+        if (yield_moment) { add_moment(ai.My, rij, F * Vj); add_moment(aj.My, rij, F * Vi); }
       ++ai.count; ++aj.count;
       const double W = nb.W;  // the concentration C counts fluid neighbours only
       ai.wsum += W; aj.wsum += W;
@@ -83,7 +100,8 @@ struct VelocityGradient {
     } else {
       const Tensor2T<S> g = gradient_term(du, rij, F);
       add(ai.G, g, Vj); add(aj.G, g, Vi);
-      if (correct) { add_moment(ai.M, rij, F * Vj); add_moment(aj.M, rij, F * Vi); }
+      if constexpr (kHasMoment<Sums>)
+        if (correct) { add_moment(ai.M, rij, F * Vj); add_moment(aj.M, rij, F * Vi); }
     }
   }
   // Fluid i, boundary j: counted; with boundary.wall_shear, no-slip walls shear the fluid: they
@@ -92,10 +110,11 @@ struct VelocityGradient {
   template <class Sums>
   void wall_pair(std::size_t i, const Neighbour& nb, Sums& a) const {
     const std::size_t j = nb.j;
-    if constexpr (std::is_same_v<Sums, GradientSums>) {
+    if constexpr (kIsGradientSums<Sums>) {
       ++a.count;
       // the yield stress's mirror on no-slip walls makes them part of its divergence's moment
-      if (yield_moment && p.no_slip[j]) add_moment(a.My, nb.rij, nb.F * p.mass[j] / p.rho[j]);
+      if constexpr (kHasMoment<Sums>)
+        if (yield_moment && p.no_slip[j]) add_moment(a.My, nb.rij, nb.F * p.mass[j] / p.rho[j]);
     }
     if (!(p.no_slip[j] && wall_shear)) return;
     const Vec& rij = nb.rij;
@@ -106,17 +125,22 @@ struct VelocityGradient {
       add(a.D, strain_term(du, rij, F), V);
     } else {
       add(a.G, gradient_term(du, rij, F), V);
-      if (correct) add_moment(a.M, rij, F * V);
+      if constexpr (kHasMoment<Sums>)
+        if (correct) add_moment(a.M, rij, F * V);
     }
   }
   // The gradient: G, or G M^-1 where the inverse exists (not near free surfaces).
   template <class Sums>
   Tensor2 gradient(const Sums& a) const {
-    if (!correct) return a.G;
-    const SymTensor L = renormalisation(a.M);
-    const Tensor2& G = a.G;
-    return {G.xx * L.xx + G.xz * L.xz, G.xx * L.xz + G.xz * L.zz, G.zx * L.xx + G.zz * L.xz,
-            G.zx * L.xz + G.zz * L.zz};
+    if constexpr (!kHasMoment<Sums>) {
+      return a.G;  // (a pass without M is one without the correction)
+    } else {
+      if (!correct) return a.G;
+      const SymTensor L = renormalisation(a.M);
+      const Tensor2& G = a.G;
+      return {G.xx * L.xx + G.xz * L.xz, G.xx * L.xz + G.xz * L.zz, G.zx * L.xx + G.zz * L.xz,
+              G.zx * L.xz + G.zz * L.zz};
+    }
   }
   // From the strain sums (no renormalisation): a tensor with the gradient's xx, zz and xz + zx
   // (in its xz), which is all that the SPS stress and the shear rate read.
@@ -147,6 +171,7 @@ VelocityGradient velocity_gradient(const Config& cfg, const Particles& p, const 
   return {p, phases, cfg.gradient_correction, cfg.wall_shear && cfg.boundary != BoundaryMethod::Dynamic, cfg.dx};
 }
 
+template <bool Moments>  // the renormalisation or the yield stress's moment (numerics.gradient_correction, yield_term)
 struct GradientPass {
   VelocityGradient vg;
   const SPSModel& sps;
@@ -156,7 +181,7 @@ struct GradientPass {
   double* eta_yield;          // numerics.yield_term = "stress_divergence": each i's yield part of eta (else null)
   SymTensor* yield_L;         // ... and the renormalisation of its divergence, My^-1 (else null)
 
-  using Acc = GradientSums;
+  using Acc = GradientSumsT<Moments>;
   bool wants(std::size_t i) const { return vg.p.kind[i] == Kind::Fluid; }
   Acc begin(std::size_t) const { return {}; }
   // Each pair once (core/pair_loop.hpp): between fluid particles both sides' sums; with a
@@ -191,7 +216,7 @@ struct GradientPass {
         const double s = eta_y / p.rho[i];
         out.eta[i] = eta_p;
         eta_yield[i] = eta_y;
-        yield_L[i] = renormalisation(a.My);
+        if constexpr (Moments) yield_L[i] = renormalisation(a.My);
         out.sps[i] = {2.0 * G.xx * s, (G.xz + G.zx) * s, 2.0 * G.zz * s};
       } else {
         out.eta[i] = eta;
@@ -731,10 +756,15 @@ void Simulation::update_rheology(std::uint32_t* neighbours) {
     with_kernel(cfg_.kernel, cfg_.h(), [&](const auto& kernel) {
       VelocityGradient vg = velocity_gradient(cfg_, p, phases_);
       vg.yield_moment = !eta_yield_.empty();
-      GradientPass g{vg, sps_, cfg_.sps, p, neighbours, eta_yield_.empty() ? nullptr : eta_yield_.data(),
-                     yield_L_.empty() ? nullptr : yield_L_.data()};
-      if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, g);
-      else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, g);
+      auto run = [&](auto moments) {
+        GradientPass<decltype(moments)::value> g{vg, sps_, cfg_.sps, p, neighbours,
+                                                 eta_yield_.empty() ? nullptr : eta_yield_.data(),
+                                                 yield_L_.empty() ? nullptr : yield_L_.data()};
+        if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, g);
+        else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, g);
+      };
+      if (vg.correct || vg.yield_moment) run(std::true_type{});
+      else run(std::false_type{});
     });
   }
   // Particles pass 1 skipped: Newtonian values (boundaries always, so that no stale value from
