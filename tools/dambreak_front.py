@@ -35,7 +35,7 @@ def read_data(path):
     return np.array([[float(v) for v in r.split(",")[:2]] for r in rows])
 
 
-def compare(name, data, T, Z):
+def compare(data, T, Z):
     inside = data[:, 0] <= T.max()
     model = np.interp(data[inside, 0], T, Z)
     err = model - data[inside, 1]
@@ -59,8 +59,8 @@ def main():
     s = sedsph_io.read_series(a.run_dir)
     T = s["time"] * math.sqrt(2 * 9.81 / a.L)
     Z = (s["front_x"] - x0) / a.L
-    exp_pts, exp_model, exp_mae, _ = compare("experiment", read_data(a.data), T, Z)
-    mps_pts, mps_model, mps_mae, mps_max = compare("MPS", read_data(a.mps), T, Z)
+    exp_pts, exp_model, exp_mae, _ = compare(read_data(a.data), T, Z)
+    mps_pts, mps_model, mps_mae, mps_max = compare(read_data(a.mps), T, Z)
     out = os.path.join(a.run_dir, "analysis")
     os.makedirs(out, exist_ok=True)
     with open(os.path.join(out, "front_ko.csv"), "w") as f:
