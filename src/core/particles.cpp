@@ -65,6 +65,10 @@ void Particles::keep_lagged_sps(bool keep) {
   lagged_sps = keep;
   keep_or_free(keep, size(), sps_lagged);
 }
+void Particles::keep_lagged_rheology(bool keep) {
+  lagged_rheology = keep;
+  keep_or_free(keep, size(), shear_lagged, conc_lagged);
+}
 void Particles::keep_background(bool keep) {
   background = keep;
   keep_or_free(keep, size(), p_background);

@@ -34,7 +34,11 @@ struct Particles {
   // SPS stress / rho that the next evaluation uses when it is lagged (numerics.sps_stress): a
   // state field only while lagged_sps (such a case); empty otherwise.
   std::vector<SymTensor> sps_lagged;
+  // The shear rate and concentration that the next evaluation's rheology uses when it is lagged
+  // (numerics.velocity_gradient with a sediment phase): state fields only while lagged_rheology.
+  std::vector<double> shear_lagged, conc_lagged;
   bool lagged_sps = true;
+  bool lagged_rheology = true;
   bool background = true;
   bool wall_geometry = true;
 
@@ -67,6 +71,8 @@ struct Particles {
   void keep_rheology_fields(bool keep);
   // Size (keep = true, zero for new entries) or drop and free the lagged SPS stress.
   void keep_lagged_sps(bool keep);
+  // ... the lagged shear rate and concentration
+  void keep_lagged_rheology(bool keep);
   // ... the background pressures (dropped only where all are 0: water-only cases)
   void keep_background(bool keep);
   // ... the position correction (zero for every particle without it)
@@ -84,7 +90,7 @@ struct Particles {
 };
 
 // Visit every state field (the fields sorted, compacted and saved in checkpoints), in one fixed
-// order (the background pressure, the wall geometry and the lagged SPS stress only where they
+// order (the background pressure, the wall geometry and the lagged fields only where they
 // are kept); works on const and non-const particles.
 template <class P, class F>
 void for_each_state_field(P& p, F&& f) {
@@ -95,6 +101,7 @@ void for_each_state_field(P& p, F&& f) {
   if (p.wall_geometry) { f(p.normal); f(p.wall_dist); f(p.spacing); }
   f(p.pos0); f(p.vel0); f(p.rho0);
   if (p.lagged_sps) f(p.sps_lagged);
+  if (p.lagged_rheology) { f(p.shear_lagged); f(p.conc_lagged); }
 }
 
 }  // namespace sedsph

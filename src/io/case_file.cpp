@@ -222,7 +222,8 @@ double polyline_length(const std::vector<Vec>& pts, bool closed) {
 Config build_config(const toml::table& top, const std::string& file) {
   Config cfg;
   bool pressure_given = false;
-  const toml::node* sps_stress_node = nullptr;  // for the cross-key check below
+  const toml::node* sps_stress_node = nullptr;  // for the cross-key checks below
+  const toml::node* gradient_node = nullptr;
   cfg.source_file = file;
   const toml::table empty;
   Reader root(top, "", file, nullptr);
@@ -274,6 +275,9 @@ Config build_config(const toml::table& top, const std::string& file) {
     cfg.sps_stress = r.choice<SpsStress>("sps_stress", SpsStress::Current,
                                          {{"current", SpsStress::Current}, {"lagged", SpsStress::Lagged}});
     sps_stress_node = r.has("sps_stress") ? r.node("sps_stress") : nullptr;
+    cfg.velocity_gradient = r.choice<GradientTiming>("velocity_gradient", GradientTiming::Current,
+                                                     {{"current", GradientTiming::Current}, {"lagged", GradientTiming::Lagged}});
+    gradient_node = r.has("velocity_gradient") ? r.node("velocity_gradient") : nullptr;
     cfg.artificial_alpha = r.number("artificial_viscosity", 0.0, 0.0, 10.0);
     cfg.diffusion = r.choice<DensityDiffusion>("density_diffusion", DensityDiffusion::None,
         {{"none", DensityDiffusion::None}, {"molteni", DensityDiffusion::MolteniColagrossi},
@@ -367,11 +371,21 @@ Config build_config(const toml::table& top, const std::string& file) {
                                                                                      : PressureForm::Symmetric;
   }
   if (cfg.phases.size() > 250) root.fail(top.get("phase"), "phase", "at most 250 phases");
-  if (cfg.sps_stress == SpsStress::Lagged)
-    for (const auto& ph : cfg.phases)
-      if (ph.is_sediment())
-        throw CaseError(where(sps_stress_node, file) + ": key 'numerics.sps_stress': \"lagged\" is for water-only cases "
-                        "(the HBP viscosity of phase \"" + ph.name + "\" needs the current velocity gradient); use \"current\"");
+  bool any_sediment = false;
+  for (const auto& ph : cfg.phases) any_sediment |= ph.is_sediment();
+  if (cfg.sps_stress == SpsStress::Lagged && any_sediment)
+    throw CaseError(where(sps_stress_node, file) + ": key 'numerics.sps_stress': \"lagged\" is for water-only cases "
+                    "(with a sediment phase, numerics.velocity_gradient = \"lagged\" lags the whole rheology); use \"current\"");
+  if (cfg.velocity_gradient == GradientTiming::Lagged && any_sediment) {
+    // The force pass sums only the gradient's symmetric part and the concentration's kernel sums.
+    auto fail = [&](const std::string& why) {
+      throw CaseError(where(gradient_node, file) + ": key 'numerics.velocity_gradient': \"lagged\" with a sediment phase " + why);
+    };
+    if (cfg.gradient_correction) fail("needs numerics.gradient_correction = false (the force pass sums no moment)");
+    if (cfg.yield_term == YieldTerm::StressDivergence) fail("needs numerics.yield_term = \"pair_viscosity\"");
+    if (cfg.viscous_update == ViscousUpdate::Implicit && cfg.implicit_picard > 0)
+      fail("needs numerics.implicit_picard = 0 (a re-evaluation would need the current gradient)");
+  }
 
   for (const toml::table* t : table_array(root, "fluid")) {
     Reader r(*t, "fluid", file, t);
@@ -491,6 +505,7 @@ std::string to_toml(const Config& c) {
                                     {"continuity", c.continuity == ContinuityForm::Grenier ? "grenier" : "classic"},
                                     {"pressure_gradient", c.pressure_gradient == PressureForm::Grenier ? "grenier" : "symmetric"},
                                     {"sps", c.sps}, {"sps_stress", c.sps_stress == SpsStress::Lagged ? "lagged" : "current"},
+                                    {"velocity_gradient", c.velocity_gradient == GradientTiming::Lagged ? "lagged" : "current"},
                                     {"artificial_viscosity", c.artificial_alpha},
                                     {"density_diffusion", diff}, {"density_diffusion_delta", c.diffusion_delta},
                                     {"xsph", c.xsph}, {"shifting", c.shifting}, {"interface_k", c.interface_k},

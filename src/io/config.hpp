@@ -25,6 +25,11 @@ enum class YieldPressure { Total, MinusBackground };
 // SPS stress in the momentum equation: from this evaluation's velocity gradient (a gradient pass
 // before the force pass), or from the previous evaluation's (summed in the force pass itself).
 enum class SpsStress { Current, Lagged };
+// Which velocity gradient the rheology of an evaluation reads (the shear rate of the HBP viscosity,
+// the SPS stress, the concentration C): this evaluation's (a gradient pass before the force pass),
+// or the one before it, half a time step old (summed in the force pass itself; the yield stress
+// still takes the current pressure).
+enum class GradientTiming { Current, Lagged };
 // How the HBP yield part tau_y (1 - exp(-m|g|)) of the sediment's stress enters the momentum
 // equation: inside the pair viscosity of the laminar term (the paper: harmonic mean, P-19), or as
 // the divergence of each particle's yield stress, m_j (tau_i/rho_i^2 + tau_j/rho_j^2) . grad W,
@@ -95,6 +100,7 @@ struct Config {
   PressureForm pressure_gradient = PressureForm::Symmetric;  // case default: Grenier at a density jump
   bool sps = false;
   SpsStress sps_stress = SpsStress::Current;
+  GradientTiming velocity_gradient = GradientTiming::Current;
   YieldTerm yield_term = YieldTerm::PairViscosity;
   double artificial_alpha = 0;  // Monaghan artificial viscosity; 0 -> off
   DensityDiffusion diffusion = DensityDiffusion::None;

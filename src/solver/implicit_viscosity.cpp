@@ -23,7 +23,7 @@
 
 namespace sedsph {
 
-void Simulation::implicit_viscosity(double dt, int picard) {
+void Simulation::implicit_viscosity(double dt, int picard, ViscousStage stage) {
   const auto t_start = std::chrono::steady_clock::now();
   const std::size_t n = p_.size();
   const auto& phases = phases_;
@@ -40,9 +40,18 @@ void Simulation::implicit_viscosity(double dt, int picard) {
   if (picard > 0 && csr_.with_nu)  // (the rows' weights include the viscosities they would re-evaluate)
     throw std::logic_error("implicit_viscosity: Picard re-evaluations with rows built for numerics.implicit_picard = 0");
   // Picard: the viscosities of the solved velocities, and the solve again from u*.
+  // The step's half-step solve (over dt/2, before the step's whole solve) leaves its velocity
+  // change; the whole solve starts from u* plus twice it (the same system to first order in dt).
+  if (stage == ViscousStage::WholeStep && viscous_du_valid_)
+    for (const std::uint32_t i : rows_) p_.vel[i] += viscous_du_[i] * 2.0;
   for (int k = 0; k <= picard; ++k) {
     if (k > 0) update_rheology();
     solve_viscous(dt, phases);
+  }
+  viscous_du_valid_ = stage == ViscousStage::HalfStep;
+  if (viscous_du_valid_) {
+    viscous_du_.assign(n, Vec{});
+    for (const std::uint32_t i : rows_) viscous_du_[i] = p_.vel[i] - ustar_[i];
   }
   timings_.viscous += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 }
@@ -59,6 +68,7 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
   const std::vector<std::uint32_t>& rows = rows_;
   const std::size_t nr = rows.size();
   const bool parallel = !serial_ && nr >= kParallelRows;
+  const double* conc = (lagged_rheology_ ? p.conc_lagged : p.conc).data();
   A.val.resize(A.geo.size());
   A.diag.resize(n);
   A.rhs.resize(n);
@@ -71,7 +81,7 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
     for (std::size_t k = A.offset[i], e = A.offset[i] + A.used[i]; k < e; ++k) {
       const std::size_t j = A.col[k];
       const bool fj = p.kind[j] == Kind::Fluid;
-      const double w = A.with_nu ? dt * A.geo[k] : dt * (fj ? pair_viscosity(phases, p, i, j) : nu_i) * A.geo[k];
+      const double w = A.with_nu ? dt * A.geo[k] : dt * (fj ? pair_viscosity(phases, p, conc, i, j) : nu_i) * A.geo[k];
       diag += w;
       if (unknown_[j]) {
         A.val[k] = w;

@@ -45,14 +45,23 @@ inline std::vector<PhaseData> phase_data(const Config& cfg) {
 [[gnu::always_inline]] inline double sediment_pair_viscosity(const Particles& p, std::size_t i, std::size_t j) {
   return rheology::harmonic_mean(p.eta[i], p.eta[j]) / (0.5 * (p.rho[i] + p.rho[j]));
 }
-[[gnu::always_inline]] inline double pair_viscosity(const std::vector<PhaseData>& phases, const Particles& p, std::size_t i, std::size_t j) {
+// conc: the concentrations the evaluation uses (p.conc, or the lagged ones: Simulation).
+[[gnu::always_inline]] inline double pair_viscosity(const std::vector<PhaseData>& phases, const Particles& p,
+                                                    const double* conc, std::size_t i, std::size_t j) {
   const PhaseData& pi = phases[p.phase[i]];
   const PhaseData& pj = phases[p.phase[j]];
   if (pi.sediment && pj.sediment) return sediment_pair_viscosity(p, i, j);
   if (!pi.sediment && !pj.sediment) return 0.5 * (pi.nu + pj.nu);
   const PhaseData& w = pi.sediment ? pj : pi;
   const PhaseData& s = pi.sediment ? pi : pj;
-  return rheology::owen_mixture_nu(w.nu, 0.5 * (p.conc[i] + p.conc[j]), s.rho0, w.rho0);
+  return rheology::owen_mixture_nu(w.nu, 0.5 * (conc[i] + conc[j]), s.rho0, w.rho0);
+}
+
+// A sediment particle's yield stress (MODEL.md §5): Mohr-Coulomb on p', the total pressure (dry)
+// or the part above the pore-water background, plus the phase's constant yield stress.
+inline double yield_stress(const PhaseData& ph, const Particles& p, std::size_t i) {
+  const double p_eff = ph.yield_total ? p.press[i] : p.press[i] - p.background_pressure(i);
+  return rheology::mohr_coulomb(p_eff, ph.sin_phi, ph.cos_phi, ph.cohesion) + ph.tau_y;
 }
 
 constexpr double kMorrisBetaMax = 1.5;  // cap on d_wall/d_fluid, as Morris et al. (1997)

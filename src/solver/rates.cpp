@@ -46,6 +46,9 @@ template <class S = double>
 struct GradientOnlySumsT { Tensor2T<S> G; SymTensorT<S> M; };
 template <class S = double>
 struct StrainSumsT { SymTensorT<S> D; };
+// ... and with a sediment phase (numerics.velocity_gradient = "lagged") the kernel sums of the
+// concentration C (P-21)
+struct ConcSums { double wsum = 0, wsed = 0; };
 
 // The renormalisation L = M^-1 of a kernel moment M = -sum V_j r_ij (x) grad W (the identity where
 // M is near singular: at free surfaces).
@@ -202,9 +205,7 @@ struct GradientPass {
     const double shear = rheology::shear_rate(G);
     out.shear_rate[i] = shear;
     if (ph.sediment) {
-      // p' of MODEL.md §5: the total pressure (dry) or the part above the pore-water background
-      const double p_eff = ph.yield_total ? out.press[i] : out.press[i] - p.background_pressure(i);
-      const double ty = rheology::mohr_coulomb(p_eff, ph.sin_phi, ph.cos_phi, ph.cohesion) + ph.tau_y;
+      const double ty = yield_stress(ph, out, i);
       out.tau_y[i] = ty;
       const double eta = rheology::hbp_viscosity(shear, ty, ph.hbp);
       if (eta_yield) {
@@ -254,17 +255,6 @@ struct WallPressurePass {
   }
 };
 
-// Neighbours of each fluid particle, when no gradient pass counts them.
-struct CountPass {
-  const Particles& p;
-  std::vector<std::uint32_t>& count;
-  struct Acc { std::uint32_t n = 0; };
-  bool wants(std::size_t i) const { return p.kind[i] == Kind::Fluid; }
-  Acc begin(std::size_t) const { return {}; }
-  void pair(std::size_t, const Neighbour&, Acc& a) const { ++a.n; }
-  void end(std::size_t i, Acc& a) const { count[i] = a.n; }
-};
-
 // The phases of a case, resolved once per run: the force pass is compiled for each (one source),
 // so that a single-phase case's pair function has no per-pair phase lookups, interface test or
 // mixed-pair viscosity.
@@ -277,12 +267,14 @@ enum class PhaseMix { OneNewtonian, OneHBP, Many };
 // Extras (the implicit viscous update, shifting or pressure-extrapolated walls): the accumulator
 // carries those options' sums; Xsph (XSPH or shifting): it carries the XSPH sum, and with Extras
 // shifting's. Without either it is 24 bytes (40 with XSPH): the time-step data are not in it (Local).
-enum class FusedSums { None, Strain, Gradient };
+// StrainConc (numerics.velocity_gradient = "lagged" with a sediment phase): the symmetric part and
+// the concentration's sums, and the next evaluation's rheology from them.
+enum class FusedSums { None, Strain, Gradient, StrainConc };
 template <PhaseMix Mix, FusedSums Fused, bool Extras, bool Xsph>
 struct ForcePass {
   static constexpr bool FusedSps = Fused != FusedSums::None;
   // W itself (not its gradient) enters only XSPH and shifting
-  static constexpr bool kNeedsKernelValue = Xsph;  // (a case with shifting has Xsph)
+  static constexpr bool kNeedsKernelValue = Xsph || Fused == FusedSums::StrainConc;  // (a case with shifting has Xsph)
   const Particles& p;
   const std::vector<PhaseData>& phases;
   const Config& cfg;
@@ -295,6 +287,7 @@ struct ForcePass {
   bool dynamic_bc, extrapolated_bc, implicit_viscosity;
   ViscousCSR* csr;  // implicit viscosity: the rows' neighbours and geometric weights (else null)
   const std::vector<SymTensor>& sps_in;  // the SPS stress / rho of the momentum equation
+  const double* conc_in;                 // the concentrations of Owen's viscosity (lagged with StrainConc)
   VelocityGradient vg;                   // FusedSps: the gradient sums (a copy: its flags stay in registers)
   const SPSModel& sps_model;
   bool yield_divergence;  // sediment-sediment pairs carry the particles' yield stresses in sps_in
@@ -349,6 +342,7 @@ struct ForcePass {
   struct NoExtras {};
   struct NoGradient {};
   struct NoXsph {};
+  struct NoConc {};
   struct ExtraSums {
     double drho_wall = 0;  // pressure-extrapolated walls: continuity with the wall
     std::size_t k = 0;     // implicit viscosity: the next free entry of the particle's CSR row
@@ -368,6 +362,7 @@ struct ForcePass {
     [[no_unique_address]] std::conditional_t<Extras && Xsph, ShiftSums, NoShift> shift;
     [[no_unique_address]] std::conditional_t<Fused == FusedSums::Gradient, GradientOnlySumsT<S>,
                                              std::conditional_t<FusedSps, StrainSumsT<S>, NoGradient>> grad;
+    [[no_unique_address]] std::conditional_t<Fused == FusedSums::StrainConc, ConcSums, NoConc> conc;
   };
   using Acc = AccT<double>;
   // A particle's time-step data (its pair count, largest sigma and nu) from its own sweep (in
@@ -425,6 +420,7 @@ struct ForcePass {
   // The pair loop's lanes (core/pair_loop.hpp): a one-phase Newtonian pass without the extras,
   // for its fluid particles; their pairs with walls are left to pair_both.
   static constexpr bool kLanes = Mix == PhaseMix::OneNewtonian && !Extras;
+  static_assert(!(kLanes && Fused == FusedSums::StrainConc));
   using LaneLocal = LocalT<Lanes>;
   bool lanes() const { return lanes_on; }
   bool lanes_for(std::size_t i) const { return p.kind[i] == Kind::Fluid; }
@@ -568,7 +564,7 @@ struct ForcePass {
     double nu_ij;
     if constexpr (Mix == PhaseMix::OneNewtonian) nu_ij = pi.nu;  // = the mean of two equal values
     else if constexpr (Mix == PhaseMix::OneHBP) nu_ij = sediment_pair_viscosity(out, i, jd.j);
-    else nu_ij = pair_viscosity(phases, out, i, jd.j);
+    else nu_ij = pair_viscosity(phases, out, conc_in, i, jd.j);
     if (!implicit_pair(pi, pj)) {
       if (nu_ij > 0) {  // (an inviscid phase, nu = 0, skips the term)
         const S lam = pair::laminar_factor(1.0, nu_ij, inv_rho_sum, r2, F, inv_r2e);
@@ -581,6 +577,12 @@ struct ForcePass {
       store_weight(i, geo, aj);
     }
     li.nu = std::max(li.nu, nu_ij);
+    if constexpr (Fused == FusedSums::StrainConc) {  // the concentration counts fluid neighbours only
+      const double W = nb.W;
+      ai.conc.wsum += W; aj.conc.wsum += W;
+      if (pj.sediment) ai.conc.wsed += W;
+      if (pi.sediment) aj.conc.wsed += W;
+    }
     if (alpha > 0) {
       const S cij = 0.5 * (si.sound + jd.sound());
       fr += pair::artificial_factor(1.0, alpha, h, cij, 2.0 * inv_rho_sum, ur, F, inv_r2e);
@@ -720,10 +722,16 @@ struct ForcePass {
       if (csr) csr->used[i] = static_cast<std::uint32_t>(a.x.k - csr->offset[i]);
     }
     if (p.kind[i] != Kind::Fluid) { out.acc[i] = Vec{}; return; }
-    if constexpr (FusedSps) {  // water only (the case file checks it)
+    if constexpr (FusedSps) {  // the next evaluation's shear rate and SPS stress (and C)
       const Tensor2 G = vg.gradient(a.grad);
       out.shear_rate[i] = rheology::shear_rate(G);
-      out.sps[i] = sps_model.stress_over_rho(G);
+      if constexpr (Fused == FusedSums::StrainConc) {
+        const bool sediment = phases[p.phase[i]].sediment;
+        out.conc[i] = a.conc.wsum > 0 ? a.conc.wsed / a.conc.wsum : (sediment ? 1.0 : 0.0);  // P-21
+        out.sps[i] = sps_on && !sediment ? sps_model.stress_over_rho(G) : SymTensor{};
+      } else {  // water only (the case file checks it)
+        out.sps[i] = sps_model.stress_over_rho(G);
+      }
     }
     if (phases[p.phase[i]].frozen) {
       out.acc[i] = Vec{};
@@ -768,10 +776,18 @@ void Simulation::update_rheology(std::uint32_t* neighbours) {
     });
   }
   // Particles pass 1 skipped: Newtonian values (boundaries always, so that no stale value from
-  // before a re-sort is written out or read back after a restart).
+  // before a re-sort is written out or read back after a restart). With the lagged rheology the
+  // fluid's viscosity and yield stress from the lagged shear rate and the current pressure (the
+  // force pass then writes the shear rate, C and the SPS stress that the next evaluation lags).
 #pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
   for (std::size_t i = 0; i < n; ++i) {
     if (need_gradient_ && p.kind[i] == Kind::Fluid) continue;
+    if (lagged_rheology_ && p.kind[i] == Kind::Fluid) {
+      const PhaseData& ph = phases_[p.phase[i]];
+      p.tau_y[i] = ph.sediment ? yield_stress(ph, p, i) : 0.0;
+      p.eta[i] = ph.sediment ? rheology::hbp_viscosity(p.shear_lagged[i], p.tau_y[i], ph.hbp) : ph.nu * p.rho[i];
+      continue;
+    }
     p.eta[i] = p.kind[i] == Kind::Fluid ? cfg_.phases[p.phase[i]].nu * p.rho[i] : 0.0;
     if (p.rheology_fields) { p.conc[i] = 0; p.shear_rate[i] = 0; p.tau_y[i] = 0; p.sps[i] = {}; }
   }
@@ -796,30 +812,21 @@ void Simulation::compute_rates(double /*t*/) {
   }
   force_totals_.assign(static_cast<std::size_t>(std::max(1, omp_get_max_threads())), ForceTotals{});
   const bool implicit = cfg_.viscous_update == ViscousUpdate::Implicit;
-  if (implicit) neighbour_count_.assign(n, 0);
+  // the implicit rows sized by the gradient pass's neighbour counts (else at each list build)
+  const bool count_here = implicit && need_gradient_;
+  if (count_here) neighbour_count_.assign(n, 0);
   if (cfg_.yield_term == YieldTerm::StressDivergence) {
     eta_yield_.assign(n, 0.0);
     yield_L_.assign(n, SymTensor{1.0, 0.0, 1.0});
   }
-  update_rheology(implicit && need_gradient_ ? neighbour_count_.data() : nullptr);
+  update_rheology(count_here ? neighbour_count_.data() : nullptr);
   const double h = cfg_.h(), eta2 = 0.01 * h * h;
   with_kernel(cfg_.kernel, h, [&](const auto& kernel) {
-    if (implicit) {  // rows of the implicit viscous system, sized by the neighbour counts
-      if (!need_gradient_) {
-        CountPass c{p, neighbour_count_};
-        if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, c);
-        else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, c);
-      }
+    if (implicit) {  // rows of the implicit viscous system
+      if (count_here) size_rows();
       // Without Picard re-evaluations every solve uses this evaluation's viscosities: the rows
       // then carry nu_ij geo, and the assembly computes no pair viscosity.
       csr_.with_nu = cfg_.implicit_picard == 0;
-      csr_.offset.resize(n + 1);
-      csr_.offset[0] = 0;
-      for (std::size_t i = 0; i < n; ++i)
-        csr_.offset[i + 1] = csr_.offset[i] + (p.kind[i] == Kind::Fluid ? neighbour_count_[i] : 0);
-      csr_.used.assign(n, 0);
-      csr_.col.resize(csr_.offset[n]);
-      csr_.geo.resize(csr_.offset[n]);
     }
     const bool extrapolated = cfg_.boundary == BoundaryMethod::Extrapolated;
     if (extrapolated) {
@@ -828,7 +835,8 @@ void Simulation::compute_rates(double /*t*/) {
       else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, w);
     }
     const VelocityGradient vg = velocity_gradient(cfg_, p, phases_);
-    const std::vector<SymTensor>& sps_in = fused_sps_ ? p.sps_lagged : p.sps;
+    const std::vector<SymTensor>& sps_in = fused_sps_ || (lagged_rheology_ && cfg_.sps) ? p.sps_lagged : p.sps;
+    const double* conc_in = p.rheology_fields ? (lagged_rheology_ ? p.conc_lagged : p.conc).data() : nullptr;
     if (lanes_ && lanes_force_ && cfg_.sps) {  // the lanes read the stress by component
       pair_in_.sps_xx.resize(n);
       pair_in_.sps_xz.resize(n);
@@ -844,7 +852,7 @@ void Simulation::compute_rates(double /*t*/) {
       ForcePass<decltype(mix)::value, decltype(fused)::value, decltype(extras)::value, decltype(xsph)::value> f{p, phases_, cfg_, wall_, eos_, pair_in_, p, force_totals_, h, eta2,
                                           cfg_.diffusion_delta * h * c0_, cfg_.boundary == BoundaryMethod::Dynamic,
                                           extrapolated, implicit, implicit ? &csr_ : nullptr,
-                                          sps_in, vg, sps_, !eta_yield_.empty(), yield_L_.data(),
+                                          sps_in, conc_in, vg, sps_, !eta_yield_.empty(), yield_L_.data(),
                                           cfg_.shifting > 0 ? 1.0 / kernel.W(cfg_.dx) : 0.0};
       f.lanes_on = lanes_;
       if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, f);
@@ -861,14 +869,22 @@ void Simulation::compute_rates(double /*t*/) {
     using One = std::integral_constant<PhaseMix, PhaseMix::OneNewtonian>;
     using Many = std::integral_constant<PhaseMix, PhaseMix::Many>;
     using NotFused = std::integral_constant<FusedSums, FusedSums::None>;
+    using StrainConc = std::integral_constant<FusedSums, FusedSums::StrainConc>;
     auto fused_or_not = [&](auto mix) {
       if (!fused_sps_) force_pass(mix, NotFused{});
       else if (cfg_.gradient_correction) force_pass(mix, std::integral_constant<FusedSums, FusedSums::Gradient>{});
       else force_pass(mix, std::integral_constant<FusedSums, FusedSums::Strain>{});
     };
-    if (phases_.size() == 1 && phases_[0].sediment) force_pass(std::integral_constant<PhaseMix, PhaseMix::OneHBP>{}, NotFused{});
-    else if (phases_.size() == 1) fused_or_not(One{});
-    else fused_or_not(Many{});
+    if (phases_.size() == 1 && phases_[0].sediment) {
+      if (lagged_rheology_) force_pass(std::integral_constant<PhaseMix, PhaseMix::OneHBP>{}, StrainConc{});
+      else force_pass(std::integral_constant<PhaseMix, PhaseMix::OneHBP>{}, NotFused{});
+    } else if (phases_.size() == 1) {
+      fused_or_not(One{});  // (water: lagged_rheology_ needs a sediment phase)
+    } else if (lagged_rheology_) {
+      force_pass(Many{}, StrainConc{});
+    } else {
+      fused_or_not(Many{});
+    }
   });
 
   // time-step bounds (MODEL.md §9)

@@ -69,11 +69,15 @@ void Simulation::init(bool fresh) {
   for (const auto& ph : cfg_.phases) any_sediment |= ph.is_sediment();
   // With numerics.sps_stress = "lagged" (water only) the force pass sums the gradient instead and
   // each evaluation uses the SPS stress of the one before it.
-  fused_sps_ = cfg_.sps && cfg_.sps_stress == SpsStress::Lagged && !any_sediment;
-  need_gradient_ = (cfg_.sps && !fused_sps_) || any_sediment;
+  const bool lagged = cfg_.sps_stress == SpsStress::Lagged || cfg_.velocity_gradient == GradientTiming::Lagged;
+  fused_sps_ = cfg_.sps && lagged && !any_sediment;
+  // With a sediment phase, numerics.velocity_gradient = "lagged" lags the whole rheology the same way.
+  lagged_rheology_ = any_sediment && cfg_.velocity_gradient == GradientTiming::Lagged;
+  need_gradient_ = ((cfg_.sps && !fused_sps_) || any_sediment) && !lagged_rheology_;
   lanes_force_ = cfg_.phases.size() == 1 && !any_sediment && !cfg_.periodic_x && !force_pass_extras();
   p_.keep_rheology_fields(cfg_.sps || any_sediment);
-  p_.keep_lagged_sps(fused_sps_);
+  p_.keep_lagged_sps(fused_sps_ || (lagged_rheology_ && cfg_.sps));
+  p_.keep_lagged_rheology(lagged_rheology_);
   p_.keep_position_correction(cfg_.xsph > 0 || cfg_.shifting > 0);
   p_.keep_background(any_sediment);  // (only sediment particles get one: src/solver/setup.cpp)
   // the repulsive and extrapolated walls' force and no-slip terms, and shifting's wall volumes
@@ -83,6 +87,12 @@ void Simulation::init(bool fresh) {
   remove_escaped();
   update_neighbours(true);
   compute_rates(time_);
+  if (fresh && lagged_rheology_) {
+    // the first evaluation's lagged rheology: that of the start state itself
+#pragma omp parallel for schedule(static) if (p_.size() >= kParallelLoopMin)
+    for (std::size_t i = 0; i < p_.size(); ++i) keep_lagged(i);
+    compute_rates(time_);
+  }
   if (fresh) dt_ = next_dt(bounds_, limit_);
 }
 
@@ -96,6 +106,11 @@ void Simulation::update_neighbours(bool force) {
   if (force || neighbours_stale_ || !neighbours_.valid(p_.pos)) {
     auto sort = [&](const std::vector<std::uint32_t>& order) {
       p_.permute(order);  // neighbours close in memory
+      if (viscous_du_valid_) {  // (the warm start of the step's implicit solve follows the particles)
+        cg_q_.resize(order.size());
+        for (std::size_t i = 0; i < order.size(); ++i) cg_q_[i] = viscous_du_[order[i]];
+        viscous_du_.swap(cg_q_);
+      }
       wall_flag_.resize(p_.size());
       for (std::size_t i = 0; i < p_.size(); ++i) wall_flag_[i] = p_.kind[i] == Kind::Boundary;
     };
@@ -105,8 +120,40 @@ void Simulation::update_neighbours(bool force) {
     neighbours_.sort_and_build(p_.pos, sort, !serial_, &wall_flag_, lanes_only ? &wall_flag_ : nullptr);
     neighbours_stale_ = false;
     ++timings_.list_builds;
+    if (cfg_.viscous_update == ViscousUpdate::Implicit && !need_gradient_) size_rows_from_list();
   }
   timings_.neighbours += seconds_since(t0);
+}
+
+void Simulation::size_rows_from_list() {
+  const std::size_t n = p_.size();
+  neighbour_count_.assign(n, 0);
+  const auto& begin = neighbours_.list_begin();
+  const auto& end = neighbours_.list_end();
+  const auto& index = neighbours_.indices();
+  std::uint32_t* count = neighbour_count_.data();
+#pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
+  for (std::size_t i = 0; i < n; ++i) {
+#pragma omp atomic
+    count[i] += end[i] - begin[i];
+    for (std::uint32_t k = begin[i]; k < end[i]; ++k) {
+#pragma omp atomic
+      ++count[index[k]];
+    }
+  }
+  size_rows();
+}
+
+// The implicit rows' offsets from the neighbour counts (fluid particles only).
+void Simulation::size_rows() {
+  const std::size_t n = p_.size();
+  csr_.offset.resize(n + 1);
+  csr_.offset[0] = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    csr_.offset[i + 1] = csr_.offset[i] + (p_.kind[i] == Kind::Fluid ? neighbour_count_[i] : 0);
+  csr_.used.assign(n, 0);
+  csr_.col.resize(csr_.offset[n]);
+  csr_.geo.resize(csr_.offset[n]);
 }
 
 void Simulation::prepare_checkpoint() {
@@ -151,12 +198,12 @@ double Simulation::step() {
 #pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
   for (std::size_t i = 0; i < n; ++i) {
     p.pos0[i] = p.pos[i]; p.vel0[i] = p.vel[i]; p.rho0[i] = p.rho[i];
-    if (fused_sps_) p.sps_lagged[i] = p.sps[i];  // the lagged SPS stress: the last evaluation's
+    keep_lagged(i);  // the lagged SPS stress and rheology: the last evaluation's
     if (p.kind[i] == Kind::Fluid) p.vel[i] = p.vel0[i] + p.acc[i] * (0.5 * dt);
   }
   // The half-step velocities get their viscous part too (with the start-of-step viscosities), so
   // that the half-step shear rates, and the viscosities from them, are those of a viscous flow.
-  if (implicit) implicit_viscosity(0.5 * dt, 0);
+  if (implicit) implicit_viscosity(0.5 * dt, 0, ViscousStage::HalfStep);
 #pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] == Kind::Fluid) {
@@ -176,11 +223,11 @@ double Simulation::step() {
 #pragma omp parallel for schedule(static) if (n1 >= kParallelLoopMin)
   for (std::size_t i = 0; i < n1; ++i) {
     if (p.kind[i] == Kind::Fluid) p.vel[i] = p.vel0[i] + p.acc[i] * dt;
-    if (fused_sps_) p.sps_lagged[i] = p.sps[i];
+    keep_lagged(i);
   }
   // The laminar term taken implicitly over the whole step, at the half-step configuration, with
   // numerics.implicit_picard re-evaluations of the viscosities from the solved velocities.
-  if (implicit) implicit_viscosity(dt, cfg_.implicit_picard);
+  if (implicit) implicit_viscosity(dt, cfg_.implicit_picard, ViscousStage::WholeStep);
 #pragma omp parallel for schedule(static) if (n1 >= kParallelLoopMin)
   for (std::size_t i = 0; i < n1; ++i) {
     if (p.kind[i] == Kind::Fluid) {
@@ -234,6 +281,7 @@ void Simulation::remove_escaped() {
 #pragma omp parallel for reduction(+ : count) schedule(static) if (n >= kParallelLoopMin)
   for (std::size_t i = 0; i < n; ++i) count += escapes(i);
   if (!count) return;  // the usual case: no allocation in the step
+  viscous_du_valid_ = false;
   std::vector<std::uint8_t> flag(n, 0);
   for (std::size_t i = 0; i < n; ++i) flag[i] = escapes(i);
   p_.remove_if_flagged(flag);

@@ -108,8 +108,10 @@ class Simulation {
   // Evaluate the rates at the current state (public for the tests and benchmarks).
   void compute_rates(double t);
   // Backward-Euler laminar viscosity over dt on the current velocities, with `picard`
-  // re-evaluations of the viscosities (implicit_viscosity.cpp; needs compute_rates() first).
-  void implicit_viscosity(double dt, int picard);
+  // re-evaluations of the viscosities (implicit_viscosity.cpp; needs compute_rates() first). A
+  // step's half-step solve keeps its velocity change for the first guess of its whole-step solve.
+  enum class ViscousStage { Alone, HalfStep, WholeStep };
+  void implicit_viscosity(double dt, int picard, ViscousStage stage = ViscousStage::Alone);
 
   double time() const { return time_; }
   double dt() const { return dt_; }
@@ -150,6 +152,7 @@ class Simulation {
   double next_dt(const TimeStepBounds& b, DtLimit& limit) const;
   // Pass 1 of compute_rates: shear rate, viscosity, yield stress, SPS stress, concentration.
   // With neighbours set, also counts each particle's neighbours into it.
+  // With lagged_rheology_, the viscosity and yield stress from the lagged shear rates instead.
   void update_rheology(std::uint32_t* neighbours = nullptr);
   void solve_viscous(double dt, const std::vector<PhaseData>& phases);
 
@@ -178,6 +181,19 @@ class Simulation {
   }
   bool need_gradient_ = false;  // pass 1 runs (SPS of the current evaluation, or sediment)
   bool fused_sps_ = false;      // the force pass sums the gradient for the lagged SPS stress
+  // numerics.velocity_gradient = "lagged" with a sediment phase: the force pass sums the gradient
+  // and the concentration, and each evaluation's rheology is that of the evaluation before it
+  bool lagged_rheology_ = false;
+  // The fields that the next evaluation reads as lagged: this evaluation's (at the step's start
+  // and after its half step).
+  void keep_lagged(std::size_t i) {
+    if (fused_sps_ || (lagged_rheology_ && cfg_.sps)) p_.sps_lagged[i] = p_.sps[i];
+    if (lagged_rheology_) { p_.shear_lagged[i] = p_.shear_rate[i]; p_.conc_lagged[i] = p_.conc[i]; }
+  }
+  // The implicit rows' capacity from the neighbour list (when no gradient pass counts the
+  // neighbours): at each rebuild, every listed pair.
+  void size_rows_from_list();
+  void size_rows();
   TimeStepBounds bounds_;
   StepTimings timings_;
   std::vector<PhaseData> phases_;  // per-phase constants, from cfg_ once
@@ -194,6 +210,10 @@ class Simulation {
   std::vector<std::uint32_t> rows_;  // the unknowns' indices
   ViscousCSR csr_;
   std::vector<Vec> ustar_, cg_x_, cg_r_, cg_z_, cg_d_, cg_q_;
+  // The half-step solve's viscous velocity change (over dt/2): twice it is the whole step's first
+  // guess (within one step only, so that a restart, at a step's end, continues bit for bit).
+  std::vector<Vec> viscous_du_;
+  bool viscous_du_valid_ = false;
 };
 
 }  // namespace sedsph

@@ -84,6 +84,20 @@ with tempfile.TemporaryDirectory() as tmp:
           all(open(os.path.join(full_i, f), "rb").read() == open(os.path.join(part_i, f), "rb").read()
               for _, f in frames(full_i)))
 
+    # The lagged rheology (numerics.velocity_gradient = "lagged": shear rate and concentration) is
+    # state carried from one evaluation to the next, and the implicit solve's warm start is carried
+    # within a step: on the granular collapse, the restart is bitwise too.
+    lag = imp + ["--set", 'numerics.velocity_gradient="lagged"', "--set", "numerics.implicit_picard=0"]
+    full_l, part_l = os.path.join(tmp, "full_l"), os.path.join(tmp, "part_l")
+    c1, o1 = run("--out", full_l, *lag, end=T)
+    c2, o2 = run("--out", part_l, *lag, end=HALF)
+    c3, o3 = run("--restart", part_l, *lag, end=T)
+    check("lagged rheology: runs and restart exit 0", c1 == c2 == c3 == 0, o1 + o2 + o3)
+    same_series_and_frames(full_l, part_l, "lagged rheology")
+    check("lagged rheology: restarted frames bit for bit equal",
+          all(open(os.path.join(full_l, f), "rb").read() == open(os.path.join(part_l, f), "rb").read()
+              for _, f in frames(full_l)))
+
     # The lagged SPS stress (numerics.sps_stress = "lagged") is state carried from one evaluation
     # to the next: on a water dam break with SPS, its restart is bitwise too.
     water = ["--set", 'numerics.sps_stress="lagged"', "--set", "run.output_interval=0.02",

@@ -126,3 +126,19 @@ TEST(CaseFile, ResolvedConfigurationRoundTrips) {
   EXPECT_EQ(a.blocks.size(), b.blocks.size());
   EXPECT_DOUBLE_EQ(a.blocks[0].max[1], b.blocks[0].max[1]);
 }
+
+// numerics.velocity_gradient = "lagged" with a sediment phase: the force pass sums no moment, so
+// the renormalised gradient is refused with the key's line.
+TEST(CaseFile, LaggedGradientWithCorrectionNamesLineAndKey) {
+  std::string t = kGood;
+  t.replace(t.find("dx = 0.01"), 9, "dx = 0.01\nvelocity_gradient = \"lagged\"\ngradient_correction = true");
+  t.replace(t.find("rho0 = 1000.0"), 13, "rho0 = 1000.0\nrheology = \"hbp\"");
+  const std::string e = error_of(t);
+  EXPECT_NE(e.find("case.toml:9"), std::string::npos) << e;
+  EXPECT_NE(e.find("numerics.velocity_gradient"), std::string::npos) << e;
+  EXPECT_NE(e.find("gradient_correction"), std::string::npos) << e;
+  // without a sediment phase it is the lagged SPS stress, and accepted
+  std::string w = kGood;
+  w.replace(w.find("dx = 0.01"), 9, "dx = 0.01\nvelocity_gradient = \"lagged\"");
+  EXPECT_EQ(parse_case(w, "case.toml").velocity_gradient, GradientTiming::Lagged);
+}

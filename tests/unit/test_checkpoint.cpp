@@ -58,7 +58,7 @@ TEST(Checkpoint, RoundTripIsExact) {
   EXPECT_EQ(checkpoint_bytes(c.particles, c.state), b);  // and back to the same bytes
 }
 
-// The optional state fields (the lagged SPS stress, the background pressure, the wall geometry)
+// The optional state fields (the lagged SPS stress and rheology, the background pressure, the wall geometry)
 // are saved with the cases that keep them, and left out (their memory freed) by the others: both
 // round trips restore the flags and the fields.
 TEST(Checkpoint, OptionalFieldsSavedOnlyWhereKept) {
@@ -66,6 +66,8 @@ TEST(Checkpoint, OptionalFieldsSavedOnlyWhereKept) {
   for (std::size_t i = 0; i < with.size(); ++i) {
     with.sps_lagged[i] = {1.0 * i, -2.0, 3e-9 * i};
     with.p_background[i] = 9.81 * i;
+    with.shear_lagged[i] = 0.5 * i;
+    with.conc_lagged[i] = 1.0 / (1.0 + i);
   }
   const Checkpoint a = parse_checkpoint(checkpoint_bytes(with, state()), "mem");
   ASSERT_TRUE(a.particles.lagged_sps);
@@ -74,7 +76,10 @@ TEST(Checkpoint, OptionalFieldsSavedOnlyWhereKept) {
   for (std::size_t i = 0; i < with.size(); ++i) {
     EXPECT_EQ(a.particles.sps_lagged[i].zz, with.sps_lagged[i].zz);
     EXPECT_EQ(a.particles.background_pressure(i), with.p_background[i]);
+    EXPECT_EQ(a.particles.shear_lagged[i], with.shear_lagged[i]);
+    EXPECT_EQ(a.particles.conc_lagged[i], with.conc_lagged[i]);
   }
+  ASSERT_TRUE(a.particles.lagged_rheology);
 
   ASSERT_TRUE(a.particles.wall_geometry);
   EXPECT_EQ(a.particles.normal[2][1], 1.0);
@@ -83,7 +88,9 @@ TEST(Checkpoint, OptionalFieldsSavedOnlyWhereKept) {
   without.keep_lagged_sps(false);
   without.keep_background(false);
   without.keep_wall_geometry(false);
+  without.keep_lagged_rheology(false);
   EXPECT_EQ(without.sps_lagged.capacity(), 0u);
+  EXPECT_EQ(without.shear_lagged.capacity(), 0u);
   EXPECT_EQ(without.p_background.capacity(), 0u);
   EXPECT_EQ(without.normal.capacity(), 0u);
   EXPECT_EQ(without.spacing.capacity(), 0u);
@@ -91,11 +98,13 @@ TEST(Checkpoint, OptionalFieldsSavedOnlyWhereKept) {
   const std::string bytes = checkpoint_bytes(without, state());
   // each left-out field: its length and its data
   EXPECT_EQ(checkpoint_bytes(with, state()).size(),
-            bytes.size() + 5 * 8 + 20 * (sizeof(SymTensor) + sizeof(double) + sizeof(Vec) + 2 * sizeof(double)));
+            bytes.size() + 7 * 8 + 20 * (sizeof(SymTensor) + sizeof(double) + sizeof(Vec) + 4 * sizeof(double)));
   const Checkpoint b = parse_checkpoint(bytes, "mem");
   EXPECT_FALSE(b.particles.lagged_sps);
   EXPECT_FALSE(b.particles.background);
   EXPECT_FALSE(b.particles.wall_geometry);
+  EXPECT_FALSE(b.particles.lagged_rheology);
+  EXPECT_TRUE(b.particles.conc_lagged.empty());
   EXPECT_TRUE(b.particles.sps_lagged.empty());
   EXPECT_TRUE(b.particles.p_background.empty());
   EXPECT_TRUE(b.particles.normal.empty());
@@ -109,13 +118,15 @@ TEST(Checkpoint, OptionalFieldsSavedOnlyWhereKept) {
 TEST(Checkpoint, ReadsFormat3WithItsWallGeometry) {
   Particles p = sample(12);
   p.keep_lagged_sps(false);
+  p.keep_lagged_rheology(false);
   std::string b = checkpoint_bytes(p, state());
   // the format-3 bytes: the version field 3, the flag byte without the geometry bit (the flag
   // byte sits after the header and run state, which a file without particles shows: it ends with
   // the flags, one (length) u64 per field, and the checksum)
   Particles none;
   none.keep_lagged_sps(false);
-  const std::size_t fields = 17;  // the state fields of p (lagged SPS left out)
+  none.keep_lagged_rheology(false);
+  const std::size_t fields = 17;  // the state fields of p (lagged fields left out)
   const std::size_t flag_at = checkpoint_bytes(none, state()).size() - 8 - fields * 8 - 1;
   ASSERT_EQ(static_cast<std::uint8_t>(b[flag_at]), 2u | 4u);  // background and wall geometry
   const std::uint32_t v3 = 3;

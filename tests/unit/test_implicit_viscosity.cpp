@@ -181,3 +181,65 @@ TEST(ImplicitViscosity, SedimentScopeKeepsWaterPairsExplicit) {
               "%d sand particles without their laminar term; one solve: kinetic energy %.1f -> %.1f J/m\n",
               n_far, n_sand_differs, ke0, ke1);
 }
+
+// numerics.velocity_gradient = "lagged": the force pass sums the velocity gradient and the
+// concentration that the gradient pass sums, and the next evaluation's rheology comes from them.
+// So on the same velocities, with the lagged fields taken from an evaluation of those velocities,
+// the lagged and the current scheme give the same shear rates, concentrations, viscosities,
+// accelerations and implicit solve, to round-off.
+TEST(ImplicitViscosity, LaggedRheologyOfTheSameVelocitiesIsTheCurrentOne) {
+  Config cur = patch("sand", "implicit", 50.0, "sediment");
+  cur.implicit_picard = 0;
+  cur.sps = true;
+  Config lag = cur;
+  lag.velocity_gradient = GradientTiming::Lagged;
+  Simulation a(cur), b(lag);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Particles& pa = a.particles();
+  Particles& pb = b.particles();
+  ASSERT_EQ(pa.size(), pb.size());
+  ASSERT_TRUE(pb.lagged_rheology);
+  ASSERT_FALSE(pa.lagged_rheology);
+  for (std::size_t i = 0; i < pa.size(); ++i) {
+    ASSERT_EQ(pa.id[i], pb.id[i]);
+    const Vec v{{u(rng), u(rng)}};
+    pa.vel[i] = v;
+    pb.vel[i] = v;
+  }
+  a.compute_rates(0.0);
+  b.compute_rates(0.0);  // sums this velocity field's gradient and concentration ...
+  // ... which the next evaluation lags (what Simulation::step does)
+  pb.shear_lagged = pb.shear_rate;
+  pb.conc_lagged = pb.conc;
+  pb.sps_lagged = pb.sps;
+  b.compute_rates(0.0);
+  double amax = 0, gmax = 0, emax = 0;
+  for (std::size_t i = 0; i < pa.size(); ++i) {
+    amax = std::max(amax, norm(pa.acc[i]));
+    gmax = std::max(gmax, pa.shear_rate[i]);
+    emax = std::max(emax, pa.eta[i]);
+  }
+  int sand = 0, interface = 0;
+  for (std::size_t i = 0; i < pa.size(); ++i) {
+    if (!pa.is_fluid(i)) continue;
+    EXPECT_NEAR(pb.shear_lagged[i], pa.shear_rate[i], 1e-12 * gmax) << "particle " << i;
+    EXPECT_NEAR(pb.conc_lagged[i], pa.conc[i], 1e-12) << "particle " << i;
+    EXPECT_NEAR(pb.eta[i], pa.eta[i], 1e-12 * emax) << "particle " << i;
+    for (int c = 0; c < kDim; ++c) EXPECT_NEAR(pb.acc[i][c], pa.acc[i][c], 1e-12 * amax) << "particle " << i;
+    sand += pa.phase[i] == 1;
+    interface += pa.conc[i] > 0.05 && pa.conc[i] < 0.95;
+  }
+  ASSERT_GT(sand, 100);
+  ASSERT_GT(interface, 20);  // Owen's mixture viscosity is exercised
+  a.implicit_viscosity(1e-3, 0);
+  b.implicit_viscosity(1e-3, 0);
+  double umax = 0, diff = 0;
+  for (std::size_t i = 0; i < pa.size(); ++i) {
+    umax = std::max(umax, norm(pa.vel[i]));
+    diff = std::max(diff, norm(pa.vel[i] - pb.vel[i]));
+  }
+  EXPECT_LT(diff, 1e-9 * umax);
+  std::printf("lagged rheology: %d sand, %d interface particles; after one solve the velocities differ by %.2e of the "
+              "largest\n", sand, interface, diff / umax);
+}
