@@ -69,6 +69,10 @@ void Particles::keep_lagged_rheology(bool keep) {
   lagged_rheology = keep;
   keep_or_free(keep, size(), shear_lagged, conc_lagged);
 }
+void Particles::keep_viscous_guess(bool keep) {
+  viscous_guess = keep;
+  keep_or_free(keep, size(), viscous_rate);
+}
 void Particles::keep_background(bool keep) {
   background = keep;
   keep_or_free(keep, size(), p_background);

@@ -37,8 +37,13 @@ struct Particles {
   // The shear rate and concentration that the next evaluation's rheology uses when it is lagged
   // (numerics.velocity_gradient with a sediment phase): state fields only while lagged_rheology.
   std::vector<double> shear_lagged, conc_lagged;
+  // The last implicit solve's viscous acceleration (its velocity change over its dt): the next
+  // solve's first guess is u* plus it times that solve's dt. A state field only while
+  // viscous_guess (a case with the implicit update), so that a restart continues bit for bit.
+  std::vector<Vec> viscous_rate;
   bool lagged_sps = true;
   bool lagged_rheology = true;
+  bool viscous_guess = true;
   bool background = true;
   bool wall_geometry = true;
 
@@ -73,6 +78,8 @@ struct Particles {
   void keep_lagged_sps(bool keep);
   // ... the lagged shear rate and concentration
   void keep_lagged_rheology(bool keep);
+  // ... the implicit solve's first guess
+  void keep_viscous_guess(bool keep);
   // ... the background pressures (dropped only where all are 0: water-only cases)
   void keep_background(bool keep);
   // ... the position correction (zero for every particle without it)
@@ -102,6 +109,7 @@ void for_each_state_field(P& p, F&& f) {
   f(p.pos0); f(p.vel0); f(p.rho0);
   if (p.lagged_sps) f(p.sps_lagged);
   if (p.lagged_rheology) { f(p.shear_lagged); f(p.conc_lagged); }
+  if (p.viscous_guess) f(p.viscous_rate);
 }
 
 }  // namespace sedsph

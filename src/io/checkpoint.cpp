@@ -104,9 +104,9 @@ class Reader {
 std::uint64_t fnv1a64(const char* data, std::size_t n) { return fnv1a64_update(kFnvOffset, data, n); }
 
 namespace {
-// The flags of the optional state fields (format 3: the first two; 4: all four), written before
+// The flags of the optional state fields (format 3: the first two; 4: all five), written before
 // the fields.
-constexpr std::uint8_t kLaggedSps = 1, kBackground = 2, kWallGeometry = 4, kLaggedRheology = 8;
+constexpr std::uint8_t kLaggedSps = 1, kBackground = 2, kWallGeometry = 4, kLaggedRheology = 8, kViscousGuess = 16;
 
 template <class Sink>
 void write_checkpoint_to(Sink& out, const Particles& particles, const RunState& s) {
@@ -124,7 +124,8 @@ void write_checkpoint_to(Sink& out, const Particles& particles, const RunState& 
   w.template pod<std::uint64_t>(particles.size());
   w.template pod<std::uint8_t>((particles.lagged_sps ? kLaggedSps : 0) | (particles.background ? kBackground : 0) |
                                (particles.wall_geometry ? kWallGeometry : 0) |
-                               (particles.lagged_rheology ? kLaggedRheology : 0));
+                               (particles.lagged_rheology ? kLaggedRheology : 0) |
+                               (particles.viscous_guess ? kViscousGuess : 0));
   for_each_state_field(particles, [&](const auto& v) { w.vec(v); });
   w.finish();
 }
@@ -174,11 +175,12 @@ Checkpoint parse_checkpoint(const std::string& b, const std::string& path) {
   const auto n = r.pod<std::uint64_t>();
   if (n > body) r.fail("particle count out of range");
   const auto optional = r.pod<std::uint8_t>();  // which optional state fields follow
-  const std::uint8_t known = version == 3 ? (kLaggedSps | kBackground) : (kLaggedSps | kBackground | kWallGeometry | kLaggedRheology);
+  const std::uint8_t known = version == 3 ? (kLaggedSps | kBackground) : (kLaggedSps | kBackground | kWallGeometry | kLaggedRheology | kViscousGuess);
   if (optional & ~known) r.fail("bad optional-field flags");
   c.particles.lagged_sps = (optional & kLaggedSps) != 0;
   c.particles.background = (optional & kBackground) != 0;
   c.particles.lagged_rheology = (optional & kLaggedRheology) != 0;
+  c.particles.viscous_guess = (optional & kViscousGuess) != 0;
   c.particles.wall_geometry = version == 3 || (optional & kWallGeometry) != 0;
   for_each_state_field(c.particles, [&](auto& v) { r.vec(v, n); });
   if (!r.done()) r.fail("trailing bytes");

@@ -18,12 +18,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/threads.hpp"
 #include "solver/pair_physics.hpp"
 #include "solver/simulation.hpp"
 
 namespace sedsph {
 
-void Simulation::implicit_viscosity(double dt, int picard, ViscousStage stage) {
+void Simulation::implicit_viscosity(double dt, int picard) {
   const auto t_start = std::chrono::steady_clock::now();
   const std::size_t n = p_.size();
   const auto& phases = phases_;
@@ -39,20 +40,20 @@ void Simulation::implicit_viscosity(double dt, int picard, ViscousStage stage) {
   ustar_ = p_.vel;
   if (picard > 0 && csr_.with_nu)  // (the rows' weights include the viscosities they would re-evaluate)
     throw std::logic_error("implicit_viscosity: Picard re-evaluations with rows built for numerics.implicit_picard = 0");
-  // Picard: the viscosities of the solved velocities, and the solve again from u*.
-  // The step's half-step solve (over dt/2, before the step's whole solve) leaves its velocity
-  // change; the whole solve starts from u* plus twice it (the same system to first order in dt).
-  if (stage == ViscousStage::WholeStep && viscous_du_valid_)
-    for (const std::uint32_t i : rows_) p_.vel[i] += viscous_du_[i] * 2.0;
+  // The first guess: u* plus the last solve's viscous acceleration over this dt (the half step's
+  // solve for the whole step's, the previous step's whole one for the half step's: the same
+  // operator to first order in dt). The solve converges to the same tolerance from it.
+  Particles& p = p_;
+#pragma omp parallel for schedule(static) if (rows_.size() >= kParallelLoopMin)
+  for (std::size_t r = 0; r < rows_.size(); ++r) p.vel[rows_[r]] += p.viscous_rate[rows_[r]] * dt;
+  // Picard: the viscosities of the solved velocities, and the system (right-hand side u*) again.
   for (int k = 0; k <= picard; ++k) {
     if (k > 0) update_rheology();
     solve_viscous(dt, phases);
   }
-  viscous_du_valid_ = stage == ViscousStage::HalfStep;
-  if (viscous_du_valid_) {
-    viscous_du_.assign(n, Vec{});
-    for (const std::uint32_t i : rows_) viscous_du_[i] = p_.vel[i] - ustar_[i];
-  }
+  const double inv_dt = 1.0 / dt;
+#pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
+  for (std::size_t i = 0; i < n; ++i) p.viscous_rate[i] = unknown_[i] ? (p.vel[i] - ustar_[i]) * inv_dt : Vec{};
   timings_.viscous += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 }
 

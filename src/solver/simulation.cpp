@@ -78,6 +78,7 @@ void Simulation::init(bool fresh) {
   p_.keep_rheology_fields(cfg_.sps || any_sediment);
   p_.keep_lagged_sps(fused_sps_ || (lagged_rheology_ && cfg_.sps));
   p_.keep_lagged_rheology(lagged_rheology_);
+  p_.keep_viscous_guess(cfg_.viscous_update == ViscousUpdate::Implicit);
   p_.keep_position_correction(cfg_.xsph > 0 || cfg_.shifting > 0);
   p_.keep_background(any_sediment);  // (only sediment particles get one: src/solver/setup.cpp)
   // the repulsive and extrapolated walls' force and no-slip terms, and shifting's wall volumes
@@ -106,11 +107,6 @@ void Simulation::update_neighbours(bool force) {
   if (force || neighbours_stale_ || !neighbours_.valid(p_.pos)) {
     auto sort = [&](const std::vector<std::uint32_t>& order) {
       p_.permute(order);  // neighbours close in memory
-      if (viscous_du_valid_) {  // (the warm start of the step's implicit solve follows the particles)
-        cg_q_.resize(order.size());
-        for (std::size_t i = 0; i < order.size(); ++i) cg_q_[i] = viscous_du_[order[i]];
-        viscous_du_.swap(cg_q_);
-      }
       wall_flag_.resize(p_.size());
       for (std::size_t i = 0; i < p_.size(); ++i) wall_flag_[i] = p_.kind[i] == Kind::Boundary;
     };
@@ -203,7 +199,7 @@ double Simulation::step() {
   }
   // The half-step velocities get their viscous part too (with the start-of-step viscosities), so
   // that the half-step shear rates, and the viscosities from them, are those of a viscous flow.
-  if (implicit) implicit_viscosity(0.5 * dt, 0, ViscousStage::HalfStep);
+  if (implicit) implicit_viscosity(0.5 * dt, 0);
 #pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
   for (std::size_t i = 0; i < n; ++i) {
     if (p.kind[i] == Kind::Fluid) {
@@ -227,7 +223,7 @@ double Simulation::step() {
   }
   // The laminar term taken implicitly over the whole step, at the half-step configuration, with
   // numerics.implicit_picard re-evaluations of the viscosities from the solved velocities.
-  if (implicit) implicit_viscosity(dt, cfg_.implicit_picard, ViscousStage::WholeStep);
+  if (implicit) implicit_viscosity(dt, cfg_.implicit_picard);
 #pragma omp parallel for schedule(static) if (n1 >= kParallelLoopMin)
   for (std::size_t i = 0; i < n1; ++i) {
     if (p.kind[i] == Kind::Fluid) {
@@ -281,7 +277,6 @@ void Simulation::remove_escaped() {
 #pragma omp parallel for reduction(+ : count) schedule(static) if (n >= kParallelLoopMin)
   for (std::size_t i = 0; i < n; ++i) count += escapes(i);
   if (!count) return;  // the usual case: no allocation in the step
-  viscous_du_valid_ = false;
   std::vector<std::uint8_t> flag(n, 0);
   for (std::size_t i = 0; i < n; ++i) flag[i] = escapes(i);
   p_.remove_if_flagged(flag);

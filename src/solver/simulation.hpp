@@ -108,10 +108,9 @@ class Simulation {
   // Evaluate the rates at the current state (public for the tests and benchmarks).
   void compute_rates(double t);
   // Backward-Euler laminar viscosity over dt on the current velocities, with `picard`
-  // re-evaluations of the viscosities (implicit_viscosity.cpp; needs compute_rates() first). A
-  // step's half-step solve keeps its velocity change for the first guess of its whole-step solve.
-  enum class ViscousStage { Alone, HalfStep, WholeStep };
-  void implicit_viscosity(double dt, int picard, ViscousStage stage = ViscousStage::Alone);
+  // re-evaluations of the viscosities (implicit_viscosity.cpp; needs compute_rates() first). The
+  // first guess: u* plus the last solve's viscous acceleration times dt.
+  void implicit_viscosity(double dt, int picard);
 
   double time() const { return time_; }
   double dt() const { return dt_; }
@@ -210,10 +209,7 @@ class Simulation {
   std::vector<std::uint32_t> rows_;  // the unknowns' indices
   ViscousCSR csr_;
   std::vector<Vec> ustar_, cg_x_, cg_r_, cg_z_, cg_d_, cg_q_;
-  // The half-step solve's viscous velocity change (over dt/2): twice it is the whole step's first
-  // guess (within one step only, so that a restart, at a step's end, continues bit for bit).
-  std::vector<Vec> viscous_du_;
-  bool viscous_du_valid_ = false;
+
 };
 
 }  // namespace sedsph

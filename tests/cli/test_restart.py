@@ -72,8 +72,9 @@ with tempfile.TemporaryDirectory() as tmp:
     ck = sorted(os.listdir(os.path.join(part, "checkpoints")))
     check("the last two checkpoints are kept", len(ck) == 2, str(ck))
 
-    # The implicit viscous update (the case's own) keeps no state between steps: its restart is
-    # bitwise too (a later --set overrides an earlier one).
+    # The implicit viscous update (the case's own) carries its solves' first guess (the last
+    # solve's viscous acceleration) as state: its restart is bitwise too (a later --set overrides
+    # an earlier one).
     imp = ["--set", 'numerics.viscous_update="implicit"']
     full_i, part_i = os.path.join(tmp, "full_i"), os.path.join(tmp, "part_i")
     run("--out", full_i, *imp, end=T)
@@ -85,8 +86,8 @@ with tempfile.TemporaryDirectory() as tmp:
               for _, f in frames(full_i)))
 
     # The lagged rheology (numerics.velocity_gradient = "lagged": shear rate and concentration) is
-    # state carried from one evaluation to the next, and the implicit solve's warm start is carried
-    # within a step: on the granular collapse, the restart is bitwise too.
+    # state carried from one evaluation to the next: on the granular collapse, the restart is
+    # bitwise too.
     lag = imp + ["--set", 'numerics.velocity_gradient="lagged"', "--set", "numerics.implicit_picard=0"]
     full_l, part_l = os.path.join(tmp, "full_l"), os.path.join(tmp, "part_l")
     c1, o1 = run("--out", full_l, *lag, end=T)

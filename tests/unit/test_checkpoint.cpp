@@ -68,6 +68,7 @@ TEST(Checkpoint, OptionalFieldsSavedOnlyWhereKept) {
     with.p_background[i] = 9.81 * i;
     with.shear_lagged[i] = 0.5 * i;
     with.conc_lagged[i] = 1.0 / (1.0 + i);
+    with.viscous_rate[i] = {{-1.0 * i, 2.5}};
   }
   const Checkpoint a = parse_checkpoint(checkpoint_bytes(with, state()), "mem");
   ASSERT_TRUE(a.particles.lagged_sps);
@@ -78,7 +79,9 @@ TEST(Checkpoint, OptionalFieldsSavedOnlyWhereKept) {
     EXPECT_EQ(a.particles.background_pressure(i), with.p_background[i]);
     EXPECT_EQ(a.particles.shear_lagged[i], with.shear_lagged[i]);
     EXPECT_EQ(a.particles.conc_lagged[i], with.conc_lagged[i]);
+    EXPECT_EQ(a.particles.viscous_rate[i][0], with.viscous_rate[i][0]);
   }
+  ASSERT_TRUE(a.particles.viscous_guess);
   ASSERT_TRUE(a.particles.lagged_rheology);
 
   ASSERT_TRUE(a.particles.wall_geometry);
@@ -89,6 +92,7 @@ TEST(Checkpoint, OptionalFieldsSavedOnlyWhereKept) {
   without.keep_background(false);
   without.keep_wall_geometry(false);
   without.keep_lagged_rheology(false);
+  without.keep_viscous_guess(false);
   EXPECT_EQ(without.sps_lagged.capacity(), 0u);
   EXPECT_EQ(without.shear_lagged.capacity(), 0u);
   EXPECT_EQ(without.p_background.capacity(), 0u);
@@ -98,12 +102,14 @@ TEST(Checkpoint, OptionalFieldsSavedOnlyWhereKept) {
   const std::string bytes = checkpoint_bytes(without, state());
   // each left-out field: its length and its data
   EXPECT_EQ(checkpoint_bytes(with, state()).size(),
-            bytes.size() + 7 * 8 + 20 * (sizeof(SymTensor) + sizeof(double) + sizeof(Vec) + 4 * sizeof(double)));
+            bytes.size() + 8 * 8 + 20 * (sizeof(SymTensor) + sizeof(double) + 2 * sizeof(Vec) + 4 * sizeof(double)));
   const Checkpoint b = parse_checkpoint(bytes, "mem");
   EXPECT_FALSE(b.particles.lagged_sps);
   EXPECT_FALSE(b.particles.background);
   EXPECT_FALSE(b.particles.wall_geometry);
   EXPECT_FALSE(b.particles.lagged_rheology);
+  EXPECT_FALSE(b.particles.viscous_guess);
+  EXPECT_TRUE(b.particles.viscous_rate.empty());
   EXPECT_TRUE(b.particles.conc_lagged.empty());
   EXPECT_TRUE(b.particles.sps_lagged.empty());
   EXPECT_TRUE(b.particles.p_background.empty());
@@ -119,6 +125,7 @@ TEST(Checkpoint, ReadsFormat3WithItsWallGeometry) {
   Particles p = sample(12);
   p.keep_lagged_sps(false);
   p.keep_lagged_rheology(false);
+  p.keep_viscous_guess(false);
   std::string b = checkpoint_bytes(p, state());
   // the format-3 bytes: the version field 3, the flag byte without the geometry bit (the flag
   // byte sits after the header and run state, which a file without particles shows: it ends with
@@ -126,6 +133,7 @@ TEST(Checkpoint, ReadsFormat3WithItsWallGeometry) {
   Particles none;
   none.keep_lagged_sps(false);
   none.keep_lagged_rheology(false);
+  none.keep_viscous_guess(false);
   const std::size_t fields = 17;  // the state fields of p (lagged fields left out)
   const std::size_t flag_at = checkpoint_bytes(none, state()).size() - 8 - fields * 8 - 1;
   ASSERT_EQ(static_cast<std::uint8_t>(b[flag_at]), 2u | 4u);  // background and wall geometry
