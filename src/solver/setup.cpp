@@ -157,6 +157,11 @@ void hydrostatic_densities(Particles& p, const Config& cfg, const std::vector<Ta
 
 Particles create_particles(const Config& cfg, const std::vector<TaitEOS>& eos) {
   Particles p;
+  // The optional fields that only some cases keep are sized by the solver (Simulation::init):
+  // reserved here for every particle they would raise the set-up's peak memory.
+  p.keep_lagged_sps(false);
+  p.keep_lagged_rheology(false);
+  p.keep_viscous_guess(false);
   const std::size_t expected = estimate_particles(cfg);
   p.reserve(expected + 16);
   for (const auto& b : cfg.blocks) {
