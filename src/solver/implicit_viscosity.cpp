@@ -44,16 +44,21 @@ void Simulation::implicit_viscosity(double dt, int picard) {
   // solve for the whole step's, the previous step's whole one for the half step's: the same
   // operator to first order in dt). The solve converges to the same tolerance from it.
   Particles& p = p_;
+  const bool guess = p.viscous_guess;  // (kept by every implicit case: Simulation::init)
+  if (guess) {
 #pragma omp parallel for schedule(static) if (rows_.size() >= kParallelLoopMin)
-  for (std::size_t r = 0; r < rows_.size(); ++r) p.vel[rows_[r]] += p.viscous_rate[rows_[r]] * dt;
+    for (std::size_t r = 0; r < rows_.size(); ++r) p.vel[rows_[r]] += p.viscous_rate[rows_[r]] * dt;
+  }
   // Picard: the viscosities of the solved velocities, and the system (right-hand side u*) again.
   for (int k = 0; k <= picard; ++k) {
     if (k > 0) update_rheology();
     solve_viscous(dt, phases);
   }
-  const double inv_dt = 1.0 / dt;
+  if (guess) {
+    const double inv_dt = 1.0 / dt;
 #pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
-  for (std::size_t i = 0; i < n; ++i) p.viscous_rate[i] = unknown_[i] ? (p.vel[i] - ustar_[i]) * inv_dt : Vec{};
+    for (std::size_t i = 0; i < n; ++i) p.viscous_rate[i] = unknown_[i] ? (p.vel[i] - ustar_[i]) * inv_dt : Vec{};
+  }
   timings_.viscous += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 }
 
