@@ -70,7 +70,10 @@ check-tsan: deps-sanitizers
 	    --set numerics.dx=0.004 --set run.end_time=0.01 --threads 2 && \
 	  build-tsan/sedsph run cases/dambreak_koshizuka.toml --out build-tsan/run_ko --force -q --threads 2 \
 	    --set numerics.dx=0.00365 --set 'fluid.0.min=[0.001825,0.001825]' --set 'fluid.0.max=[0.147825,0.293825]' \
-	    --set run.end_time=0.002 --set 'numerics.sps_stress="lagged"'
+	    --set run.end_time=0.002 --set 'numerics.sps_stress="lagged"' && \
+	  build-tsan/sedsph run cases/spinewine_dambreak.toml --out build-tsan/run_sw --force -q --threads 2 \
+	    --set numerics.dx=0.02 --set 'fluid.0.min=[0.01,0.01]' --set 'fluid.0.max=[5.99,0.11]' \
+	    --set 'fluid.1.min=[0.01,0.11]' --set 'fluid.1.max=[3.01,0.46]' --set run.end_time=0.005
 	@# the canary: the same set-up must report a deliberate race
 	clang++ -fsanitize=thread -fopenmp=libomp -g tests/sanitizers/tsan_canary.cpp -o build-tsan/tsan_canary \
 	  -L/usr/lib/llvm-14/lib -Wl,-rpath,/usr/lib/llvm-14/lib
