@@ -20,6 +20,19 @@ namespace sedsph {
 
 namespace {
 
+// The kernel sums of the sediment concentration C_i = sum_sed W_ij / sum_fluid W_ij over the fluid
+// neighbours (P-21); C = 1 (sediment) or 0 (water) for a particle without any.
+struct ConcSums {
+  double wsum = 0, wsed = 0;
+  // a fluid pair's terms for both sides, with the phases of i and j
+  static void add_pair(double W, bool sediment_i, bool sediment_j, ConcSums& ai, ConcSums& aj) {
+    ai.wsum += W; aj.wsum += W;
+    if (sediment_j) ai.wsed += W;
+    if (sediment_i) aj.wsed += W;
+  }
+  double value(bool sediment) const { return wsum > 0 ? wsed / wsum : (sediment ? 1.0 : 0.0); }
+};
+
 // Sums of the velocity gradient (MODEL.md §5): G_i = sum V_j (u_j - u_i) (x) grad_i W, the
 // renormalisation moment M, the kernel sums of the concentration C (P-21) and the neighbour count.
 // Shared by the gradient pass and by the force pass when it carries the lagged SPS stress.
@@ -31,7 +44,7 @@ struct GradientSumsT {
   Tensor2 G;
   [[no_unique_address]] std::conditional_t<Moments, SymTensor, NoMoment<0>> M;
   [[no_unique_address]] std::conditional_t<Moments, SymTensor, NoMoment<1>> My;
-  double wsum = 0, wsed = 0;
+  ConcSums conc;
   std::uint32_t count = 0;
 };
 template <class S> inline constexpr bool kIsGradientSums = false;
@@ -46,9 +59,6 @@ template <class S = double>
 struct GradientOnlySumsT { Tensor2T<S> G; SymTensorT<S> M; };
 template <class S = double>
 struct StrainSumsT { SymTensorT<S> D; };
-// ... and with a sediment phase (numerics.velocity_gradient = "lagged") the kernel sums of the
-// concentration C (P-21)
-struct ConcSums { double wsum = 0, wsed = 0; };
 
 // The renormalisation L = M^-1 of a kernel moment M = -sum V_j r_ij (x) grad W (the identity where
 // M is near singular: at free surfaces).
@@ -86,10 +96,8 @@ struct VelocityGradient {
       if constexpr (kHasMoment<Sums>)
         if (yield_moment) { add_moment(ai.My, rij, F * Vj); add_moment(aj.My, rij, F * Vi); }
       ++ai.count; ++aj.count;
-      const double W = nb.W;  // the concentration C counts fluid neighbours only
-      ai.wsum += W; aj.wsum += W;
-      if (phases[p.phase[j]].sediment) ai.wsed += W;
-      if (phases[p.phase[i]].sediment) aj.wsed += W;
+      // the concentration C counts fluid neighbours only
+      ConcSums::add_pair(nb.W, phases[p.phase[i]].sediment, phases[p.phase[j]].sediment, ai.conc, aj.conc);
     }
   }
   // The gradient's and the moment's terms of a fluid pair for both sides (S = double, or the pair
@@ -201,7 +209,7 @@ struct GradientPass {
     if (neighbours) neighbours[i] = a.count;
     const PhaseData& ph = vg.phases[p.phase[i]];
     const Tensor2 G = vg.gradient(a);
-    out.conc[i] = a.wsum > 0 ? a.wsed / a.wsum : (ph.sediment ? 1.0 : 0.0);  // P-21
+    out.conc[i] = a.conc.value(ph.sediment);
     const double shear = rheology::shear_rate(G);
     out.shear_rate[i] = shear;
     if (ph.sediment) {
@@ -577,12 +585,7 @@ struct ForcePass {
       store_weight(i, geo, aj);
     }
     li.nu = std::max(li.nu, nu_ij);
-    if constexpr (Fused == FusedSums::StrainConc) {  // the concentration counts fluid neighbours only
-      const double W = nb.W;
-      ai.conc.wsum += W; aj.conc.wsum += W;
-      if (pj.sediment) ai.conc.wsed += W;
-      if (pi.sediment) aj.conc.wsed += W;
-    }
+    if constexpr (Fused == FusedSums::StrainConc) ConcSums::add_pair(nb.W, pi.sediment, pj.sediment, ai.conc, aj.conc);
     if (alpha > 0) {
       const S cij = 0.5 * (si.sound + jd.sound());
       fr += pair::artificial_factor(1.0, alpha, h, cij, 2.0 * inv_rho_sum, ur, F, inv_r2e);
@@ -727,7 +730,7 @@ struct ForcePass {
       out.shear_rate[i] = rheology::shear_rate(G);
       if constexpr (Fused == FusedSums::StrainConc) {
         const bool sediment = phases[p.phase[i]].sediment;
-        out.conc[i] = a.conc.wsum > 0 ? a.conc.wsed / a.conc.wsum : (sediment ? 1.0 : 0.0);  // P-21
+        out.conc[i] = a.conc.value(sediment);
         out.sps[i] = sps_on && !sediment ? sps_model.stress_over_rho(G) : SymTensor{};
       } else {  // water only (the case file checks it)
         out.sps[i] = sps_model.stress_over_rho(G);
@@ -835,7 +838,7 @@ void Simulation::compute_rates(double /*t*/) {
       else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, w);
     }
     const VelocityGradient vg = velocity_gradient(cfg_, p, phases_);
-    const std::vector<SymTensor>& sps_in = fused_sps_ || (lagged_rheology_ && cfg_.sps) ? p.sps_lagged : p.sps;
+    const std::vector<SymTensor>& sps_in = lagged_sps_ ? p.sps_lagged : p.sps;
     const double* conc_in = p.rheology_fields ? (lagged_rheology_ ? p.conc_lagged : p.conc).data() : nullptr;
     if (lanes_ && lanes_force_ && cfg_.sps) {  // the lanes read the stress by component
       pair_in_.sps_xx.resize(n);

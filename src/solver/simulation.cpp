@@ -76,7 +76,8 @@ void Simulation::init(bool fresh) {
   need_gradient_ = ((cfg_.sps && !fused_sps_) || any_sediment) && !lagged_rheology_;
   lanes_force_ = cfg_.phases.size() == 1 && !any_sediment && !cfg_.periodic_x && !force_pass_extras();
   p_.keep_rheology_fields(cfg_.sps || any_sediment);
-  p_.keep_lagged_sps(fused_sps_ || (lagged_rheology_ && cfg_.sps));
+  lagged_sps_ = fused_sps_ || (lagged_rheology_ && cfg_.sps);
+  p_.keep_lagged_sps(lagged_sps_);
   p_.keep_lagged_rheology(lagged_rheology_);
   p_.keep_viscous_guess(cfg_.viscous_update == ViscousUpdate::Implicit);
   p_.keep_position_correction(cfg_.xsph > 0 || cfg_.shifting > 0);

@@ -183,10 +183,11 @@ class Simulation {
   // numerics.velocity_gradient = "lagged" with a sediment phase: the force pass sums the gradient
   // and the concentration, and each evaluation's rheology is that of the evaluation before it
   bool lagged_rheology_ = false;
+  bool lagged_sps_ = false;  // the force pass reads the lagged SPS stress (either of the two above)
   // The fields that the next evaluation reads as lagged: this evaluation's (at the step's start
   // and after its half step).
   void keep_lagged(std::size_t i) {
-    if (fused_sps_ || (lagged_rheology_ && cfg_.sps)) p_.sps_lagged[i] = p_.sps[i];
+    if (lagged_sps_) p_.sps_lagged[i] = p_.sps[i];
     if (lagged_rheology_) { p_.shear_lagged[i] = p_.shear_rate[i]; p_.conc_lagged[i] = p_.conc[i]; }
   }
   // The implicit rows' capacity from the neighbour list (when no gradient pass counts the
@@ -209,7 +210,6 @@ class Simulation {
   std::vector<std::uint32_t> rows_;  // the unknowns' indices
   ViscousCSR csr_;
   std::vector<Vec> ustar_, cg_x_, cg_r_, cg_z_, cg_d_, cg_q_;
-
 };
 
 }  // namespace sedsph
