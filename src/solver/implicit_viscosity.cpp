@@ -78,7 +78,9 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
   A.val.resize(A.geo.size());
   A.diag.resize(n);
   A.rhs.resize(n);
-#pragma omp parallel for schedule(static) if (parallel)
+  constexpr int D = kDim;
+  double bb[D] = {}, mm = 0;
+#pragma omp parallel for reduction(+ : bb[:D], mm) schedule(static) if (parallel)
   for (std::size_t r = 0; r < nr; ++r) {
     const std::size_t i = rows[r];
     double diag = p.mass[i];
@@ -98,41 +100,39 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
     }
     A.diag[i] = diag;
     A.rhs[i] = rhs;
+    for (int c = 0; c < D; ++c) bb[c] += rhs[c] * rhs[c];
+    mm += p.mass[i] * p.mass[i];
   }
 
   // Preconditioned conjugate gradients, one per velocity component, sharing the products, over the
   // unknowns' rows. The vectors that the products gather (x, d) are 0 at the known velocities.
-  cg_x_.assign(n, Vec{});
-  cg_d_.assign(n, Vec{});
+  cg_x_.resize(n);
+  cg_d_.resize(n);
   cg_r_.resize(n);
   cg_z_.resize(n);
   cg_q_.resize(n);
-  auto apply = [&](const std::vector<Vec>& x, std::vector<Vec>& y) {
 #pragma omp parallel for schedule(static) if (parallel)
-    for (std::size_t r = 0; r < nr; ++r) {
-      const std::size_t i = rows[r];
-      Vec s = x[i] * A.diag[i];
-      for (std::size_t k = A.offset[i], e = A.offset[i] + A.used[i]; k < e; ++k) s -= x[A.col[k]] * A.val[k];
-      y[i] = s;
-    }
-  };
-  constexpr int D = kDim;
-  double bb[D] = {}, mm = 0;
-  for (const std::size_t i : rows) {
-    cg_x_[i] = p.vel[i];  // the explicit velocity or the previous Picard solution
-    for (int c = 0; c < D; ++c) bb[c] += A.rhs[i][c] * A.rhs[i][c];
-    mm += p.mass[i] * p.mass[i];
+  for (std::size_t i = 0; i < n; ++i) {
+    cg_x_[i] = unknown_[i] ? p.vel[i] : Vec{};  // the first guess (Simulation::implicit_viscosity)
+    cg_d_[i] = Vec{};
   }
+  // (A x)_i of row i
+  auto product = [&](const std::vector<Vec>& x, std::size_t i) {
+    Vec s = x[i] * A.diag[i];
+    for (std::size_t k = A.offset[i], e = A.offset[i] + A.used[i]; k < e; ++k) s -= x[A.col[k]] * A.val[k];
+    return s;
+  };
   // Converged when |r| <= tol |b|, or below the round-off of a velocity of 1e-12 c0 (still fluid).
   const double floor = 1e-12 * c0_ * std::sqrt(mm);
   double target[D];
   for (int c = 0; c < D; ++c) target[c] = cfg_.implicit_tolerance * std::sqrt(bb[c]) + floor;
-  apply(cg_x_, cg_q_);
   double rz[D] = {}, rr[D] = {};
-  for (const std::size_t i : rows) {
-    cg_r_[i] = A.rhs[i] - cg_q_[i];
+#pragma omp parallel for reduction(+ : rz[:D], rr[:D]) schedule(static) if (parallel)
+  for (std::size_t r = 0; r < nr; ++r) {
+    const std::size_t i = rows[r];
+    cg_r_[i] = A.rhs[i] - product(cg_x_, i);
     cg_z_[i] = cg_r_[i] * (1.0 / A.diag[i]);
-    cg_d_[i] = cg_z_[i];
+    cg_d_[i] = cg_z_[i];  // (the products of this loop gather x, not d)
     for (int c = 0; c < D; ++c) { rz[c] += cg_r_[i][c] * cg_z_[i][c]; rr[c] += cg_r_[i][c] * cg_r_[i][c]; }
   }
   constexpr int kMaxIterations = 1000;
@@ -142,11 +142,13 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
   auto all_done = [&] { for (int c = 0; c < D; ++c) if (!done[c]) return false; return true; };
   while (!all_done() && it < kMaxIterations) {
     ++it;
-    apply(cg_d_, cg_q_);
     double dq[D] = {};
 #pragma omp parallel for reduction(+ : dq[:D]) schedule(static) if (parallel)
-    for (std::size_t r = 0; r < nr; ++r)
-      for (int c = 0; c < D; ++c) dq[c] += cg_d_[rows[r]][c] * cg_q_[rows[r]][c];
+    for (std::size_t r = 0; r < nr; ++r) {
+      const std::size_t i = rows[r];
+      cg_q_[i] = product(cg_d_, i);
+      for (int c = 0; c < D; ++c) dq[c] += cg_d_[i][c] * cg_q_[i][c];
+    }
     double alpha[D];
     for (int c = 0; c < D; ++c) alpha[c] = done[c] || dq[c] <= 0 ? 0.0 : rz[c] / dq[c];
     double rz_new[D] = {}, rr_new[D] = {};
@@ -171,7 +173,8 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
     for (std::size_t r = 0; r < nr; ++r)
       for (int c = 0; c < D; ++c) cg_d_[rows[r]][c] = cg_z_[rows[r]][c] + beta[c] * cg_d_[rows[r]][c];
   }
-  for (const std::size_t i : rows) p.vel[i] = cg_x_[i];
+#pragma omp parallel for schedule(static) if (parallel)
+  for (std::size_t r = 0; r < nr; ++r) p.vel[rows[r]] = cg_x_[rows[r]];
   timings_.viscous_iterations += it;
   ++timings_.viscous_solves;
   if (!all_done()) ++timings_.viscous_unconverged;
