@@ -46,15 +46,18 @@ inline std::vector<PhaseData> phase_data(const Config& cfg) {
   return rheology::harmonic_mean(p.eta[i], p.eta[j]) / (0.5 * (p.rho[i] + p.rho[j]));
 }
 // conc: the concentrations the evaluation uses (p.conc, or the lagged ones: Simulation).
-[[gnu::always_inline]] inline double pair_viscosity(const std::vector<PhaseData>& phases, const Particles& p,
+// (pi, pj: the phases of i and j, where the caller has them)
+[[gnu::always_inline]] inline double pair_viscosity(const PhaseData& pi, const PhaseData& pj, const Particles& p,
                                                     const double* conc, std::size_t i, std::size_t j) {
-  const PhaseData& pi = phases[p.phase[i]];
-  const PhaseData& pj = phases[p.phase[j]];
   if (pi.sediment && pj.sediment) return sediment_pair_viscosity(p, i, j);
   if (!pi.sediment && !pj.sediment) return 0.5 * (pi.nu + pj.nu);
   const PhaseData& w = pi.sediment ? pj : pi;
   const PhaseData& s = pi.sediment ? pi : pj;
   return rheology::owen_mixture_nu(w.nu, 0.5 * (conc[i] + conc[j]), s.rho0, w.rho0);
+}
+[[gnu::always_inline]] inline double pair_viscosity(const std::vector<PhaseData>& phases, const Particles& p,
+                                                    const double* conc, std::size_t i, std::size_t j) {
+  return pair_viscosity(phases[p.phase[i]], phases[p.phase[j]], p, conc, i, j);
 }
 
 // A sediment particle's yield stress (MODEL.md §5): Mohr-Coulomb on p', the total pressure (dry)

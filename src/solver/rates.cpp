@@ -572,7 +572,7 @@ struct ForcePass {
     double nu_ij;
     if constexpr (Mix == PhaseMix::OneNewtonian) nu_ij = pi.nu;  // = the mean of two equal values
     else if constexpr (Mix == PhaseMix::OneHBP) nu_ij = sediment_pair_viscosity(out, i, jd.j);
-    else nu_ij = pair_viscosity(phases, out, conc_in, i, jd.j);
+    else nu_ij = pair_viscosity(pi, pj, out, conc_in, i, jd.j);
     if (!implicit_pair(pi, pj)) {
       if (nu_ij > 0) {  // (an inviscid phase, nu = 0, skips the term)
         const S lam = pair::laminar_factor(1.0, nu_ij, inv_rho_sum, r2, F, inv_r2e);
