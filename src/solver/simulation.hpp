@@ -58,11 +58,17 @@ struct StepTimings {
 // pass: for fluid particle i, entries offset[i] .. offset[i] + used[i] hold the neighbour j and
 // the laminar weight without nu (geo; with with_nu, times nu_ij), and after assembly the matrix
 // entry dt nu_ij geo (val, 0 for a known velocity); diag and rhs per particle.
+// The weights are single precision: the force pass's stores to its neighbours' rows are about a
+// tenth of its time, and their size is what costs (docs/PERFORMANCE.md). Both rows of a pair
+// hold the same rounded weight, so the system stays symmetric positive definite; the rounding
+// (6e-8 relative) is a viscosity change far below the solve's tolerance (1e-6) and the
+// viscosities' own uncertainty. diag and rhs, and the solve's vectors, stay double.
 struct ViscousCSR {
   bool with_nu = false;  // geo already carries the pair viscosity nu_ij (no Picard re-evaluation)
   std::vector<std::size_t> offset;
   std::vector<std::uint32_t> used, col;
-  std::vector<double> geo, val, diag;
+  std::vector<float> geo, val;
+  std::vector<double> diag;
   std::vector<Vec> rhs;
 };
 
