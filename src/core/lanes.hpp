@@ -29,7 +29,15 @@ inline constexpr int kLanes = static_cast<int>(Lanes::size());
 [[gnu::always_inline]] inline Lanes vmin(const Lanes& a, const Lanes& b) { return stdx::min(a, b); }
 [[gnu::always_inline]] inline Lanes vmax(const Lanes& a, const Lanes& b) { return stdx::max(a, b); }
 [[gnu::always_inline]] inline Lanes vabs(const Lanes& a) { return stdx::abs(a); }
-[[gnu::always_inline]] inline Lanes vsqrt(const Lanes& a) { return stdx::sqrt(a); }
+// (GCC 12's _mm512_sqrt_pd, behind stdx::sqrt, merges into _mm512_undefined_pd(), which warns
+// -Wmaybe-uninitialized at every inlined use: GCC bug 105593. The zero-masked form with every
+// lane set is the same instruction without the warning.)
+[[gnu::always_inline]] inline Lanes vsqrt(const Lanes& a) {
+#if defined(__AVX512F__)
+  if constexpr (kLanes == 8) return Lanes(_mm512_maskz_sqrt_pd(0xFF, static_cast<__m512d>(a)));
+#endif
+  return stdx::sqrt(a);
+}
 [[gnu::always_inline]] inline Lanes vselect(const LaneMask& c, const Lanes& a, Lanes b) { stdx::where(c, b) = a; return b; }
 // lanes' maximum and sum (for i's sums at the end of its sweep)
 [[gnu::always_inline]] inline double hmax(const Lanes& a) { return stdx::hmax(a); }
