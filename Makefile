@@ -73,7 +73,10 @@ check-tsan: deps-sanitizers
 	    --set run.end_time=0.002 --set 'numerics.sps_stress="lagged"' && \
 	  build-tsan/sedsph run cases/spinewine_dambreak.toml --out build-tsan/run_sw --force -q --threads 2 \
 	    --set numerics.dx=0.02 --set 'fluid.0.min=[0.01,0.01]' --set 'fluid.0.max=[5.99,0.11]' \
-	    --set 'fluid.1.min=[0.01,0.11]' --set 'fluid.1.max=[3.01,0.46]' --set run.end_time=0.005
+	    --set 'fluid.1.min=[0.01,0.11]' --set 'fluid.1.max=[3.01,0.46]' --set run.end_time=0.005 && \
+	  build-tsan/sedsph run cases/spinewine_dambreak.toml --out build-tsan/run_sw5 --force -q --threads 2 \
+	    --set run.end_time=0.0001
+	@# (the last at the case's dx: over 20,000 unknowns, the solve's loops run in parallel)
 	@# the canary: the same set-up must report a deliberate race
 	clang++ -fsanitize=thread -fopenmp=libomp -g tests/sanitizers/tsan_canary.cpp -o build-tsan/tsan_canary \
 	  -L/usr/lib/llvm-14/lib -Wl,-rpath,/usr/lib/llvm-14/lib
