@@ -89,8 +89,8 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
     for (std::size_t k = A.offset[i], e = A.offset[i] + A.used[i]; k < e; ++k) {
       const std::size_t j = A.col[k];
       const bool fj = p.kind[j] == Kind::Fluid;
-      // (rounded to the entry's precision before the diagonal takes it: the rows then sum to m_i
-      // exactly, and the solve conserves momentum)
+      // (rounded to the entry's precision before the diagonal takes it: a pair of unknowns then
+      // enters both rows' diagonals and off-diagonals with one value, and exchanges momentum exactly)
       const double w = static_cast<float>(A.with_nu ? dt * A.geo[k] : dt * (fj ? pair_viscosity(phases, p, conc, i, j) : nu_i) * A.geo[k]);
       diag += w;
       if (unknown_[j]) {
