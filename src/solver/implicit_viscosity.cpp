@@ -91,7 +91,8 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
       const bool fj = p.kind[j] == Kind::Fluid;
       // (rounded to the entry's precision before the diagonal takes it: a pair of unknowns then
       // enters both rows' diagonals and off-diagonals with one value, and exchanges momentum exactly)
-      const double w = static_cast<float>(A.with_nu ? dt * A.geo[k] : dt * (fj ? pair_viscosity(phases, p, conc, i, j) : nu_i) * A.geo[k]);
+      const double nu = A.with_nu ? 1.0 : (fj ? pair_viscosity(phases, p, conc, i, j) : nu_i);
+      const double w = static_cast<float>(dt * nu * A.geo[k]);
       diag += w;
       if (unknown_[j]) {
         A.val[k] = w;

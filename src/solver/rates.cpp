@@ -596,7 +596,9 @@ struct ForcePass {
     const bool yield_pair = yield_divergence && pi.sediment && pj.sediment;
     if ((sps_on && !pi.sediment && !pj.sediment) || yield_pair) {
       const SymTensor& ti = sps_in[i];
-      const auto& tj = jd.sps();  // (a reference: a copy of j's stress spilled to the stack and reloaded pairwise stalls store forwarding)
+      // (a reference: a copy of j's stress, spilled to the stack and reloaded as a pair across its
+      // two stores, stalled store forwarding)
+      const auto& tj = jd.sps();
       const double ri = inv_rho_i;
       const S rj = inv_rho_j;
       const SymTensorT<S> t{ti.xx * ri + tj.xx * rj, ti.xz * ri + tj.xz * rj, ti.zz * ri + tj.zz * rj};
