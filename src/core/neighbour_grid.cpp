@@ -43,6 +43,21 @@ const std::vector<std::uint32_t>& NeighbourGrid::build(const std::vector<Vec>& p
   order_.resize(n);
   std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) order_[fill[cell_of_particle_[i]]++] = static_cast<std::uint32_t>(i);
+  if (ordered_) {
+    // Insertion sort of each cell along the stripe: the previous build left it nearly sorted
+    // (particles move a fraction of a cell between builds), so this is close to one pass.
+    const int axis = stripe_axis();
+    for (std::size_t c = 0; c < ncell; ++c) {
+      std::uint32_t* o = order_.data();
+      for (std::uint32_t k = cell_start_[c] + 1; k < cell_start_[c + 1]; ++k) {
+        const std::uint32_t v = o[k];
+        const double x = pos[v][axis];
+        std::uint32_t m = k;
+        for (; m > cell_start_[c] && pos[o[m - 1]][axis] > x; --m) o[m] = o[m - 1];
+        o[m] = v;
+      }
+    }
+  }
   return order_;
 }
 

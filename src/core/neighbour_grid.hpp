@@ -29,6 +29,14 @@ class NeighbourGrid {
   // Bin particles by cell. Returns the permutation that sorts them by cell (new i <- old perm[i]).
   // Every position must lie inside the domain box (escapees are removed before this is called).
   const std::vector<std::uint32_t>& build(const std::vector<Vec>& pos);
+  // Whether build() also orders each cell's particles by their coordinate along the stripe (z in
+  // a column). A stripe's consecutive cells are then one range sorted along it, which the pair
+  // loop's lanes trim to the band that i can reach (core/pair_loop.hpp). Off, a cell keeps the
+  // previous order (a stable sort): the list-mode cases' sums keep their order.
+  void set_ordered_cells(bool on) { ordered_ = on; }
+  bool ordered_cells() const { return ordered_; }
+  // The axis along the stripes (1 = z for columns, 0 = x for rows).
+  int stripe_axis() const { return rows_ ? 0 : 1; }
 
   // Minimum-image separation r_i - r_j.
   Vec separation(const Vec& xi, const Vec& xj) const {
@@ -62,6 +70,7 @@ class NeighbourGrid {
   double support_ = 0, cell_size_x_ = 0, cell_size_z_ = 0, period_ = 0, inv_period_ = 0;
   bool periodic_x_ = false;
   bool rows_ = false;  // stripes are rows (periodic x) or columns
+  bool ordered_ = false;
   int nx_ = 0, nz_ = 0;
   std::vector<std::uint32_t> order_, cell_start_, cell_of_particle_;
 };

@@ -59,6 +59,12 @@ class NeighbourList {
   // is valid, every pair within the support lies in the 3x3 cells around i's build cell (cells
   // are support + skin wide, and each particle is within skin/2 of its build position).
   const NeighbourGrid& grid() const { return grid_; }
+  // Order each cell along its stripe at every build (NeighbourGrid::set_ordered_cells).
+  void set_ordered_cells(bool on) { grid_.set_ordered_cells(on); }
+  // The positions at the build as stored (within skin/2 of the current ones while the list is
+  // valid; with ordered cells, a stripe's coordinate along it never decreases from one particle
+  // to the next within a stripe).
+  const std::vector<std::array<float, kDim>>& built_at() const { return built_at_; }
   Vec separation(const Vec& xi, const Vec& xj) const { return grid_.separation(xi, xj); }
   void wrap(Vec& x) const { grid_.wrap(x); }
   const Box& domain() const { return grid_.domain(); }

@@ -107,6 +107,26 @@ constexpr bool has_lanes() {
 }
 }  // namespace detail
 
+// Inside a parallel region: this thread's calls of sweep(s) for the stripes s = first,
+// first + step, ... that it owns. A stripe belongs to the thread whose share of a
+// schedule(static) loop over the particles holds the stripe's middle particle, so that a thread
+// sweeps mostly the particles whose per-particle loops it runs (the passes' begin and end, the
+// inputs and the integration, all schedule(static)): their data stay in its core's cache. With
+// the stripes dealt out dynamically they moved between the cores at every pass, and the sweep
+// took 1.18x the processor time on 2 threads that it took on 1 (docs/PERFORMANCE.md). The
+// caller puts a barrier after it.
+template <class Sweep>
+void for_owned_stripes(const std::vector<std::uint32_t>& stripe_start, int first, Sweep&& sweep, int step = 2) {
+  const int threads = omp_get_num_threads(), me = omp_get_thread_num();
+  const int ns = static_cast<int>(stripe_start.size()) - 1;
+  const std::uint64_t n = stripe_start.back();
+  const std::uint64_t share = (n + static_cast<std::uint64_t>(threads) - 1) / static_cast<std::uint64_t>(threads);
+  for (int s = first; s < ns; s += step) {
+    const std::uint64_t middle = (std::uint64_t{stripe_start[s]} + stripe_start[s + 1]) / 2;
+    if (share == 0 || static_cast<int>(std::min<std::uint64_t>(middle / share, threads - 1)) == me) sweep(s);
+  }
+}
+
 template <class Policy, class Kernel, class Interaction>
 void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
                          const Interaction& ia);
@@ -219,10 +239,10 @@ void for_each_pair_list(Policy, const NeighbourList& list, const std::vector<Vec
 #pragma omp for schedule(static)
       for (std::uint32_t i = 0; i < n; ++i)
         if (ia.wants(i)) acc[i] = ia.begin(i);
-#pragma omp for schedule(dynamic, 1)
-      for (int s = 0; s < ns; s += 2) sweep_colour(s);
-#pragma omp for schedule(dynamic, 1)
-      for (int s = 1; s < ns; s += 2) sweep_colour(s);
+      for_owned_stripes(list.stripe_starts(), 0, sweep_colour);
+#pragma omp barrier
+      for_owned_stripes(list.stripe_starts(), 1, sweep_colour);
+#pragma omp barrier
 #pragma omp for schedule(static)
       for (std::uint32_t i = 0; i < n; ++i)
         if (ia.wants(i)) ia.end(i, acc[i]);
@@ -365,6 +385,17 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
     put(i, ai_rest);
   };
   const int ns = grid.stripes(), per = grid.cells_per_stripe();
+  // With cells ordered along their columns (NeighbourGrid::set_ordered_cells), each range is
+  // sorted by z at the build, and trimmed to the particles whose z there is within support +
+  // skin of i's: while the list is valid every particle is within skin/2 of its build position,
+  // so no pair within the support is lost. The next column's range then spans two cells'
+  // heights instead of three, and the own column's one cell instead of one and a half on
+  // average (a third of the candidates fewer). i goes up its cell in z, so the bounds only move
+  // up.
+  const bool trim = grid.ordered_cells();
+  const auto* built = list.built_at().data();
+  const int axis = grid.stripe_axis();
+  const double reach = list.support() + list.skin();
   auto sweep_colour = [&](int s) {
     Interaction local = ia;
     if constexpr (requires { local.bind_thread(0); }) local.bind_thread(omp_get_thread_num());
@@ -377,9 +408,21 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
         begin1 = start[grid.cell_index(cx + 1, std::max(cz - 1, 0))];
         end1 = start[grid.cell_index(cx + 1, std::min(cz + 1, nz - 1)) + 1];
       }
+      std::uint32_t top0 = start[c], low1 = begin1, top1 = begin1;  // (the trimmed bounds)
       for (std::uint32_t i = start[c]; i < start[c + 1]; ++i) {
-        if (local.lanes_for(i)) by_lanes(local, view, i, end0, begin1, end1);
-        else by_list(local, i);
+        if (!local.lanes_for(i)) {
+          by_list(local, i);
+        } else if (trim) {
+          const double zi = built[i][axis], below = zi - reach, above = zi + reach;
+          top0 = std::max(top0, i + 1);
+          while (top0 < end0 && built[top0][axis] <= above) ++top0;
+          while (low1 < end1 && built[low1][axis] < below) ++low1;
+          top1 = std::max(top1, low1);
+          while (top1 < end1 && built[top1][axis] <= above) ++top1;
+          by_lanes(local, view, i, top0, low1, top1);
+        } else {
+          by_lanes(local, view, i, end0, begin1, end1);
+        }
       }
     }
   };
@@ -397,10 +440,10 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
     {
 #pragma omp for schedule(static)
       for (std::uint32_t i = 0; i < n; ++i) begin_all(i);
-#pragma omp for schedule(dynamic, 1)
-      for (int s = 0; s < ns; s += 2) sweep_colour(s);
-#pragma omp for schedule(dynamic, 1)
-      for (int s = 1; s < ns; s += 2) sweep_colour(s);
+      for_owned_stripes(list.stripe_starts(), 0, sweep_colour);
+#pragma omp barrier
+      for_owned_stripes(list.stripe_starts(), 1, sweep_colour);
+#pragma omp barrier
 #pragma omp for schedule(static)
       for (std::uint32_t i = 0; i < n; ++i) end_all(i);
     }
@@ -465,8 +508,8 @@ void for_each_pair_gather(Policy, const NeighbourList& list, const std::vector<V
   if constexpr (std::is_same_v<Policy, OpenMPPolicy>) {
 #pragma omp parallel
     {
-#pragma omp for schedule(dynamic, 1)
-      for (int s = 0; s < ns; ++s) gather_stripe(s);
+      for_owned_stripes(list.stripe_starts(), 0, gather_stripe, 1);
+#pragma omp barrier
 #pragma omp for schedule(static)
       for (std::uint32_t i = 0; i < n; ++i)
         if (ia.wants(i)) ia.end(i, acc[i]);

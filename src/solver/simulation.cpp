@@ -114,6 +114,9 @@ void Simulation::update_neighbours(bool force) {
     // (the walls are both the passive particles and, when every pass runs in the lanes, the
     // listed ones)
     const bool lanes_only = lanes_ && lanes_force_ && !need_gradient_;
+    // (cells ordered in z where the force pass can run in the lanes, which trim their ranges by
+    // it; the list-mode cases keep the stable order, and their sums their order)
+    neighbours_.set_ordered_cells(lanes_force_);
     neighbours_.sort_and_build(p_.pos, sort, !serial_, &wall_flag_, lanes_only ? &wall_flag_ : nullptr);
     neighbours_stale_ = false;
     ++timings_.list_builds;

@@ -252,39 +252,47 @@ NeighbourList partial(const NeighbourList& full, const std::vector<Vec>& pos, st
 
 // The lanes mode visits the pairs of the brute force, also after the particles have moved within
 // the list's validity (the cells of the build still hold every pair), and gives the same bits on
-// 1 and 2 threads.
+// 1 and 2 threads; with cells ordered along their columns too, where it trims its ranges to the
+// band of z that i can reach at the build (the motion below goes up to that band's margin).
 TEST(NeighbourList, LanesModeEqualsBruteForceAndIgnoresThreads) {
-  auto pos = random_set(11);
-  NeighbourList list(kBox, 0.05, 0.005, false);
-  sort_and_build(list, pos, true);
-  // and one with lists for the particles outside the lanes only (a lanes-only pass's walls)
-  const NeighbourList part = partial(list, pos, 7, 3);
-  ASSERT_FALSE(part.complete());
-  std::mt19937 rng(12);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (auto& x : pos) {  // |displacement| < skin/2
-    const double a = std::numbers::pi * u(rng), d = 0.49 * 0.005 * std::fabs(u(rng));
-    x += Vec{{d * std::cos(a), d * std::sin(a)}};
-    x[0] = std::clamp(x[0], 0.0, 1.0);
-    x[1] = std::clamp(x[1], 0.0, 0.5);
+  long blocks[2] = {0, 0};  // the lanes' blocks on one thread, without and with ordered cells
+  for (bool ordered : {false, true}) {
+    auto pos = random_set(11);
+    NeighbourList list(kBox, 0.05, 0.005, false);
+    list.set_ordered_cells(ordered);
+    sort_and_build(list, pos, true);
+    // and one with lists for the particles outside the lanes only (a lanes-only pass's walls)
+    const NeighbourList part = partial(list, pos, 7, 3);
+    ASSERT_FALSE(part.complete());
+    std::mt19937 rng(12);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (auto& x : pos) {  // |displacement| < skin/2
+      const double a = std::numbers::pi * u(rng), d = 0.49 * 0.005 * std::fabs(u(rng));
+      x += Vec{{d * std::cos(a), d * std::sin(a)}};
+      x[0] = std::clamp(x[0], 0.0, 1.0);
+      x[1] = std::clamp(x[1], 0.0, 0.5);
+    }
+    ASSERT_TRUE(list.valid(pos));
+    const CubicSplineKernel kernel(0.025);
+    const Sums brute = kernel_sums(list, pos, true);
+    auto lanes = [&](int threads, long* calls, const NeighbourList& with) {
+      Sums s{std::vector<double>(pos.size()), std::vector<Vec>(pos.size())};
+      const int before = omp_get_max_threads();
+      omp_set_num_threads(threads);
+      for_each_pair(OpenMPPolicy{}, with, pos, kernel, LaneSums{pos, s.w, s.g, calls});
+      omp_set_num_threads(before);
+      return s;
+    };
+    long& calls = blocks[ordered];
+    const Sums one = lanes(1, &calls, list), two = lanes(2, nullptr, list);
+    EXPECT_GT(calls, 1000);  // the lanes did run
+    expect_sums(one, two, brute);
+    ASSERT_TRUE(part.valid(pos));
+    expect_sums(lanes(1, nullptr, part), lanes(2, nullptr, part), brute);
   }
-  ASSERT_TRUE(list.valid(pos));
-  const CubicSplineKernel kernel(0.025);
-  const Sums brute = kernel_sums(list, pos, true);
-  auto lanes = [&](int threads, long* calls, const NeighbourList& with) {
-    Sums s{std::vector<double>(pos.size()), std::vector<Vec>(pos.size())};
-    const int before = omp_get_max_threads();
-    omp_set_num_threads(threads);
-    for_each_pair(OpenMPPolicy{}, with, pos, kernel, LaneSums{pos, s.w, s.g, calls});
-    omp_set_num_threads(before);
-    return s;
-  };
-  long calls = 0;
-  const Sums one = lanes(1, &calls, list), two = lanes(2, nullptr, list);
-  EXPECT_GT(calls, 1000);  // the lanes did run
-  expect_sums(one, two, brute);
-  ASSERT_TRUE(part.valid(pos));
-  expect_sums(lanes(1, nullptr, part), lanes(2, nullptr, part), brute);
+  // The trimmed ranges hold fewer blocks with a lane in the support: on a random set, whose
+  // particles are not in z order within a cell, they are z-sorted and gathered into fewer blocks.
+  EXPECT_LT(blocks[1], blocks[0]);
 }
 
 // A list built for some particles only: those have their full lists, the others none, and a
@@ -369,6 +377,29 @@ TEST(NeighbourList, ValidityAllowsForSinglePrecisionBuildPositions) {
     EXPECT_FALSE(list.valid(moved)) << "particle " << i;
   }
   EXPECT_GT(hidden, 0);  // the test is not vacuous: rounding does hide part of some motions
+}
+
+// With ordered cells each cell's particles come in increasing z (the column's axis), so that a
+// column's consecutive cells are one z-sorted range; the order is still a permutation.
+TEST(NeighbourGrid, OrderedCellsAreSortedAlongTheColumn) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec> pos(2000);
+  for (auto& p : pos) p = Vec{{u(rng), u(rng)}};
+  NeighbourGrid grid(Box{Vec{{0.0, 0.0}}, Vec{{1.0, 1.0}}}, 0.1, false);
+  grid.set_ordered_cells(true);
+  const auto order = grid.build(pos);
+  const auto& start = grid.cell_start();
+  int steps_up = 0;
+  for (int cx = 0; cx < grid.cells_x(); ++cx)
+    for (std::uint32_t k = start[grid.cell_index(cx, 0)] + 1; k < start[grid.cell_index(cx, grid.cells_z() - 1) + 1]; ++k) {
+      EXPECT_LE(pos[order[k - 1]][1], pos[order[k]][1]) << "column " << cx << ", entry " << k;
+      steps_up += pos[order[k - 1]][1] < pos[order[k]][1];
+    }
+  EXPECT_GT(steps_up, 1500);  // not vacuous
+  auto sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t i = 0; i < sorted.size(); ++i) EXPECT_EQ(sorted[i], i);
 }
 
 TEST(NeighbourGrid, SortedOrderIsAPermutation) {
