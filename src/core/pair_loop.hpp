@@ -49,6 +49,7 @@
 
 #include "core/lanes.hpp"
 #include "core/neighbour_list.hpp"
+#include "core/stripe_dealer.hpp"
 
 namespace sedsph {
 
@@ -106,26 +107,6 @@ constexpr bool has_lanes() {
   else return false;
 }
 }  // namespace detail
-
-// Inside a parallel region: this thread's calls of sweep(s) for the stripes s = first,
-// first + step, ... that it owns. A stripe belongs to the thread whose share of a
-// schedule(static) loop over the particles holds the stripe's middle particle, so that a thread
-// sweeps mostly the particles whose per-particle loops it runs (the passes' begin and end, the
-// inputs and the integration, all schedule(static)): their data stay in its core's cache. With
-// the stripes dealt out dynamically they moved between the cores at every pass, and the sweep
-// took 1.18x the processor time on 2 threads that it took on 1 (docs/PERFORMANCE.md). The
-// caller puts a barrier after it.
-template <class Sweep>
-void for_owned_stripes(const std::vector<std::uint32_t>& stripe_start, int first, Sweep&& sweep, int step = 2) {
-  const int threads = omp_get_num_threads(), me = omp_get_thread_num();
-  const int ns = static_cast<int>(stripe_start.size()) - 1;
-  const std::uint64_t n = stripe_start.back();
-  const std::uint64_t share = (n + static_cast<std::uint64_t>(threads) - 1) / static_cast<std::uint64_t>(threads);
-  for (int s = first; s < ns; s += step) {
-    const std::uint64_t middle = (std::uint64_t{stripe_start[s]} + stripe_start[s + 1]) / 2;
-    if (share == 0 || static_cast<int>(std::min<std::uint64_t>(middle / share, threads - 1)) == me) sweep(s);
-  }
-}
 
 template <class Policy, class Kernel, class Interaction>
 void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
@@ -234,14 +215,17 @@ void for_each_pair_list(Policy, const NeighbourList& list, const std::vector<Vec
     for (std::uint32_t i = stripe[s]; i < stripe[s + 1]; ++i) do_particle(local, i);
   };
   if constexpr (std::is_same_v<Policy, OpenMPPolicy>) {
+    static StripeDealer colour[2];  // (core/stripe_dealer.hpp)
+    colour[0].deal(list.stripe_starts(), 0, 2, omp_get_max_threads());
+    colour[1].deal(list.stripe_starts(), 1, 2, omp_get_max_threads());
 #pragma omp parallel
     {
 #pragma omp for schedule(static)
       for (std::uint32_t i = 0; i < n; ++i)
         if (ia.wants(i)) acc[i] = ia.begin(i);
-      for_owned_stripes(list.stripe_starts(), 0, sweep_colour);
+      colour[0].sweep(sweep_colour);
 #pragma omp barrier
-      for_owned_stripes(list.stripe_starts(), 1, sweep_colour);
+      colour[1].sweep(sweep_colour);
 #pragma omp barrier
 #pragma omp for schedule(static)
       for (std::uint32_t i = 0; i < n; ++i)
@@ -436,13 +420,16 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
     ia.end(i, a);
   };
   if constexpr (std::is_same_v<Policy, OpenMPPolicy>) {
+    static StripeDealer colour[2];  // (core/stripe_dealer.hpp)
+    colour[0].deal(list.stripe_starts(), 0, 2, omp_get_max_threads());
+    colour[1].deal(list.stripe_starts(), 1, 2, omp_get_max_threads());
 #pragma omp parallel
     {
 #pragma omp for schedule(static)
       for (std::uint32_t i = 0; i < n; ++i) begin_all(i);
-      for_owned_stripes(list.stripe_starts(), 0, sweep_colour);
+      colour[0].sweep(sweep_colour);
 #pragma omp barrier
-      for_owned_stripes(list.stripe_starts(), 1, sweep_colour);
+      colour[1].sweep(sweep_colour);
 #pragma omp barrier
 #pragma omp for schedule(static)
       for (std::uint32_t i = 0; i < n; ++i) end_all(i);
@@ -506,9 +493,11 @@ void for_each_pair_gather(Policy, const NeighbourList& list, const std::vector<V
   };
   // end() only after every gather: a pass may read in pair() what end() writes
   if constexpr (std::is_same_v<Policy, OpenMPPolicy>) {
+    static StripeDealer stripes;  // (core/stripe_dealer.hpp)
+    stripes.deal(list.stripe_starts(), 0, 1, omp_get_max_threads());
 #pragma omp parallel
     {
-      for_owned_stripes(list.stripe_starts(), 0, gather_stripe, 1);
+      stripes.sweep(gather_stripe);
 #pragma omp barrier
 #pragma omp for schedule(static)
       for (std::uint32_t i = 0; i < n; ++i)

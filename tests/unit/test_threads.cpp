@@ -5,10 +5,13 @@
 #include <cstdlib>
 #include <numeric>
 #include <random>
+#include <chrono>
+#include <thread>
 
 #include <omp.h>
 
 #include "core/particles.hpp"
+#include "core/stripe_dealer.hpp"
 #include "core/threads.hpp"
 
 using namespace sedsph;
@@ -67,4 +70,34 @@ TEST(Threads, ParallelPermutationOfEveryField) {
       ASSERT_EQ(p.sps_lagged[i].xz, before.sps_lagged[k].xz);
     }
   }
+}
+
+// The stripe dealer (core/stripe_dealer.hpp) hands every stripe of a colour to exactly one
+// thread, whatever the team: as many threads as dealt, fewer (the missing ones' shares are
+// taken by the others), and one thread much slower than the rest (the others take its share).
+TEST(Threads, StripeDealerSweepsEveryStripeOnce) {
+  std::vector<std::uint32_t> start{0};
+  std::mt19937 rng(3);
+  for (int s = 0; s < 41; ++s) start.push_back(start.back() + rng() % 50);  // empty stripes too
+  for (int first : {0, 1})
+    for (int team : {1, 2, 3}) {
+      sedsph::StripeDealer dealer;
+      dealer.deal(start, first, 2, 3);
+      std::vector<int> swept(start.size() - 1, 0), by(start.size() - 1, -1);
+#pragma omp parallel num_threads(team)
+      dealer.sweep([&](int s) {
+        if (omp_get_thread_num() == 0 && team > 1) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+#pragma omp atomic
+        ++swept[s];
+        by[s] = omp_get_thread_num();
+      });
+      int slow = 0;
+      for (std::size_t s = 0; s < swept.size(); ++s) {
+        EXPECT_EQ(swept[s], static_cast<int>(s) % 2 == first ? 1 : 0) << "stripe " << s << ", team of " << team;
+        slow += by[s] == 0;
+      }
+      if (team > 1) {  // (its share is a third of the stripes: it sweeps one or two, the others the rest)
+        EXPECT_LE(slow, 2) << "the slow thread swept " << slow << " stripes, team of " << team;
+      }
+    }
 }
