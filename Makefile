@@ -65,7 +65,7 @@ check-tsan: deps-sanitizers
 	  -DOpenMP_omp_LIBRARY=/usr/lib/llvm-14/lib/libomp.so
 	cmake --build build-tsan -j $(JOBS) --target unit_tests sedsph
 	export OMP_NUM_THREADS=2 OMP_TOOL_LIBRARIES=/usr/lib/llvm-14/lib/libarcher.so TSAN_OPTIONS='halt_on_error=1 ignore_noninstrumented_modules=1'; \
-	  build-tsan/tests/unit_tests --gtest_filter='Operators.*:NeighbourGrid.*:NeighbourList.*:Threads.ParallelPermutation*' && \
+	  build-tsan/tests/unit_tests --gtest_filter='Operators.*:NeighbourGrid.*:NeighbourList.*:Threads.ParallelPermutation*:Threads.StripeDealer*' && \
 	  build-tsan/sedsph run cases/granular_collapse.toml --out build-tsan/run --force -q \
 	    --set numerics.dx=0.004 --set run.end_time=0.01 --threads 2 && \
 	  build-tsan/sedsph run cases/dambreak_koshizuka.toml --out build-tsan/run_ko --force -q --threads 2 \
@@ -75,8 +75,11 @@ check-tsan: deps-sanitizers
 	    --set numerics.dx=0.02 --set 'fluid.0.min=[0.01,0.01]' --set 'fluid.0.max=[5.99,0.11]' \
 	    --set 'fluid.1.min=[0.01,0.11]' --set 'fluid.1.max=[3.01,0.46]' --set run.end_time=0.005 && \
 	  build-tsan/sedsph run cases/spinewine_dambreak.toml --out build-tsan/run_sw5 --force -q --threads 2 \
-	    --set run.end_time=0.0001
-	@# (the last at the case's dx: over 20,000 unknowns, the solve's loops run in parallel)
+	    --set run.end_time=0.0001 && \
+	  build-tsan/sedsph run bench/cases/dambreak_sphysics_case1.toml --out build-tsan/run_sph --force -q --threads 2 \
+	    --set run.end_time=0.002
+	@# (Spinewine at the case's dx: over 20,000 unknowns, the solve's loops run in parallel; the
+	@# SPHysics2D case: the force pass in the lanes, with the stripes dealt among the threads)
 	@# the canary: the same set-up must report a deliberate race
 	clang++ -fsanitize=thread -fopenmp=libomp -g tests/sanitizers/tsan_canary.cpp -o build-tsan/tsan_canary \
 	  -L/usr/lib/llvm-14/lib -Wl,-rpath,/usr/lib/llvm-14/lib
