@@ -43,6 +43,7 @@ const std::vector<std::uint32_t>& NeighbourGrid::build(const std::vector<Vec>& p
   order_.resize(n);
   std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) order_[fill[cell_of_particle_[i]]++] = static_cast<std::uint32_t>(i);
+  built_ordered_ = ordered_;
   if (ordered_) {
     // Insertion sort of each cell along the stripe: the previous build left it nearly sorted
     // (particles move a fraction of a cell between builds), so this is close to one pass.

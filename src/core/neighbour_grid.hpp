@@ -34,7 +34,8 @@ class NeighbourGrid {
   // loop's lanes trim to the band that i can reach (core/pair_loop.hpp). Off, a cell keeps the
   // previous order (a stable sort): the list-mode cases' sums keep their order.
   void set_ordered_cells(bool on) { ordered_ = on; }
-  bool ordered_cells() const { return ordered_; }
+  // Whether the last build ordered its cells (what the order of the particles now is).
+  bool ordered_cells() const { return built_ordered_; }
   // The axis along the stripes (1 = z for columns, 0 = x for rows).
   int stripe_axis() const { return rows_ ? 0 : 1; }
 
@@ -70,7 +71,7 @@ class NeighbourGrid {
   double support_ = 0, cell_size_x_ = 0, cell_size_z_ = 0, period_ = 0, inv_period_ = 0;
   bool periodic_x_ = false;
   bool rows_ = false;  // stripes are rows (periodic x) or columns
-  bool ordered_ = false;
+  bool ordered_ = false, built_ordered_ = false;
   int nx_ = 0, nz_ = 0;
   std::vector<std::uint32_t> order_, cell_start_, cell_of_particle_;
 };

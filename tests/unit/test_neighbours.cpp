@@ -388,7 +388,9 @@ TEST(NeighbourGrid, OrderedCellsAreSortedAlongTheColumn) {
   for (auto& p : pos) p = Vec{{u(rng), u(rng)}};
   NeighbourGrid grid(Box{Vec{{0.0, 0.0}}, Vec{{1.0, 1.0}}}, 0.1, false);
   grid.set_ordered_cells(true);
+  EXPECT_FALSE(grid.ordered_cells());  // (what the last build did: the lanes trim only after it)
   const auto order = grid.build(pos);
+  EXPECT_TRUE(grid.ordered_cells());
   const auto& start = grid.cell_start();
   int steps_up = 0;
   for (int cx = 0; cx < grid.cells_x(); ++cx)
