@@ -382,11 +382,8 @@ TEST(NeighbourList, ValidityAllowsForSinglePrecisionBuildPositions) {
 // With ordered cells each cell's particles come in increasing z (the column's axis), so that a
 // column's consecutive cells are one z-sorted range; the order is still a permutation.
 TEST(NeighbourGrid, OrderedCellsAreSortedAlongTheColumn) {
-  std::mt19937 rng(9);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<Vec> pos(2000);
-  for (auto& p : pos) p = Vec{{u(rng), u(rng)}};
-  NeighbourGrid grid(Box{Vec{{0.0, 0.0}}, Vec{{1.0, 1.0}}}, 0.1, false);
+  const auto pos = random_set(9);
+  NeighbourGrid grid(kBox, 0.1, false);
   grid.set_ordered_cells(true);
   EXPECT_FALSE(grid.ordered_cells());  // (what the last build did: the lanes trim only after it)
   const auto order = grid.build(pos);
