@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "core/threads.hpp"
+
 namespace sedsph {
 
 NeighbourGrid::NeighbourGrid(const Box& domain, double support, bool periodic_x)
@@ -31,30 +33,34 @@ int NeighbourGrid::cell_of(const Vec& x) const {
 const std::vector<std::uint32_t>& NeighbourGrid::build(const std::vector<Vec>& pos) {
   const std::size_t n = pos.size();
   const std::size_t ncell = static_cast<std::size_t>(nx_) * nz_;
+  const bool parallel = n >= kParallelLoopMin;
   cell_of_particle_.resize(n);
+  // (the cells in parallel; the counting sort's passes over them are cheap next to it, and serial)
+#pragma omp parallel for schedule(static) if (parallel)
+  for (std::size_t i = 0; i < n; ++i) cell_of_particle_[i] = static_cast<std::uint32_t>(cell_of(pos[i]));
   std::fill(cell_start_.begin(), cell_start_.end(), 0u);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto c = static_cast<std::uint32_t>(cell_of(pos[i]));
-    cell_of_particle_[i] = c;
-    ++cell_start_[c + 1];
-  }
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_particle_[i] + 1];
   for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
   // Counting sort, stable: keeps the previous order within a cell.
   order_.resize(n);
-  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) order_[fill[cell_of_particle_[i]]++] = static_cast<std::uint32_t>(i);
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) order_[fill_[cell_of_particle_[i]]++] = static_cast<std::uint32_t>(i);
   built_ordered_ = ordered_;
   if (ordered_) {
     // Insertion sort of each cell along the stripe: the previous build left it nearly sorted
-    // (particles move a fraction of a cell between builds), so this is close to one pass.
+    // (particles move a fraction of a cell between builds), so this is close to one pass. The
+    // cells are independent: shared in chunks (their fill varies, the air's are empty).
     const int axis = stripe_axis();
-    for (std::size_t c = 0; c < ncell; ++c) {
-      std::uint32_t* o = order_.data();
-      for (std::uint32_t k = cell_start_[c] + 1; k < cell_start_[c + 1]; ++k) {
+    std::uint32_t* o = order_.data();
+    const std::uint32_t* start = cell_start_.data();
+    const auto cells = static_cast<std::int64_t>(ncell);
+#pragma omp parallel for schedule(dynamic, 256) if (parallel)
+    for (std::int64_t c = 0; c < cells; ++c) {
+      for (std::uint32_t k = start[c] + 1; k < start[c + 1]; ++k) {
         const std::uint32_t v = o[k];
         const double x = pos[v][axis];
         std::uint32_t m = k;
-        for (; m > cell_start_[c] && pos[o[m - 1]][axis] > x; --m) o[m] = o[m - 1];
+        for (; m > start[c] && pos[o[m - 1]][axis] > x; --m) o[m] = o[m - 1];
         o[m] = v;
       }
     }

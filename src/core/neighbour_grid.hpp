@@ -73,7 +73,7 @@ class NeighbourGrid {
   bool rows_ = false;  // stripes are rows (periodic x) or columns
   bool ordered_ = false, built_ordered_ = false;
   int nx_ = 0, nz_ = 0;
-  std::vector<std::uint32_t> order_, cell_start_, cell_of_particle_;
+  std::vector<std::uint32_t> order_, cell_start_, cell_of_particle_, fill_;
 };
 
 }  // namespace sedsph

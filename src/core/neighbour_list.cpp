@@ -95,14 +95,18 @@ void NeighbourList::build_lists(const std::vector<Vec>& pos, bool parallel, cons
         std::size_t used = 0;
         const int c_begin = k * kCellsPerChunk, c_end = std::min(ncell, (k + 1) * kCellsPerChunk);
         for (int c = c_begin; c < c_end; ++c) {
+          if (start[c] == start[c + 1]) continue;  // (air)
           int cells[9];
-          const int nr = forward_cells(grid_, c, cells);
+          int nr = -1;  // (the cells to search, found at the cell's first listed particle)
           std::size_t candidates = 0;
-          for (int r = 0; r < nr; ++r) candidates += start[cells[r] + 1] - start[cells[r]];
           for (std::uint32_t i = start[c]; i < start[c + 1]; ++i) {
             if (lst && !lst[i]) {  // no list
               begin_[i] = end_[i] = static_cast<std::uint32_t>(used);
               continue;
+            }
+            if (nr < 0) {
+              nr = forward_cells(grid_, c, cells);
+              for (int r = 0; r < nr; ++r) candidates += start[cells[r] + 1] - start[cells[r]];
             }
             if (buf.size() < used + candidates) buf.resize(std::max(used + candidates, buf.size() + buf.size() / 4));
             std::uint32_t* out = buf.data() + used;
@@ -121,6 +125,10 @@ void NeighbourList::build_lists(const std::vector<Vec>& pos, bool parallel, cons
             longest = std::max(longest, static_cast<std::uint32_t>(m));
           }
         }
+        // A chunk without entries claims nothing (its begin = end = 0): the claims are atomic
+        // adds on one word that both cores want, and with the walls alone listed (the lanes'
+        // cases) most chunks have none.
+        if (used == 0) continue;
         const std::size_t base = cursor.fetch_add(used, std::memory_order_relaxed);
         if (base + used > capacity) continue;  // counted only: the sweep is repeated
         std::copy(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(used), index_.begin() + static_cast<std::ptrdiff_t>(base));

@@ -26,7 +26,7 @@ class StripeDealer {
     first_ = first;
     step_ = step;
     if (threads > capacity_) {
-      share_ = std::make_unique<std::atomic<std::uint64_t>[]>(static_cast<std::size_t>(threads));
+      share_ = std::make_unique<Share[]>(static_cast<std::size_t>(threads));
       capacity_ = threads;
     }
     threads_ = threads;
@@ -44,7 +44,7 @@ class StripeDealer {
         if (std::min<std::uint64_t>(middle / part, static_cast<std::uint64_t>(threads - 1)) != static_cast<std::uint64_t>(t)) break;
         ++q;
       }
-      share_[t].store(pack(front, q), std::memory_order_relaxed);
+      share_[t].v.store(pack(front, q), std::memory_order_relaxed);
     }
   }
   // Inside the region, by every thread: sweep(s) for the stripes it gets. The caller puts a
@@ -53,7 +53,7 @@ class StripeDealer {
   void sweep(Sweep&& sweep_stripe) {
     const int me = omp_get_thread_num();
     if (me < threads_) {
-      std::atomic<std::uint64_t>& own = share_[me];
+      std::atomic<std::uint64_t>& own = share_[me].v;
       for (std::uint64_t v = own.load(std::memory_order_relaxed);;) {
         const std::uint32_t front = low(v), back = high(v);
         if (front >= back) break;
@@ -66,7 +66,7 @@ class StripeDealer {
     for (int k = 1; k <= threads_; ++k) {  // the others' shares, from their back
       const int other = (me + k) % threads_;
       if (other == me) continue;
-      std::atomic<std::uint64_t>& theirs = share_[other];
+      std::atomic<std::uint64_t>& theirs = share_[other].v;
       for (std::uint64_t v = theirs.load(std::memory_order_relaxed);;) {
         const std::uint32_t front = low(v), back = high(v);
         if (front >= back) break;
@@ -86,8 +86,10 @@ class StripeDealer {
 
   int first_ = 0, step_ = 1, threads_ = 0, capacity_ = 0;
   // per thread: the positions q of its share still to sweep, [front, back), packed in one word
-  // (stripe first + q step)
-  std::unique_ptr<std::atomic<std::uint64_t>[]> share_;
+  // (stripe first + q step); one cache line each, so that a thread's own claims do not take the
+  // line from the other cores
+  struct alignas(64) Share { std::atomic<std::uint64_t> v{0}; };
+  std::unique_ptr<Share[]> share_;
 };
 
 }  // namespace sedsph
