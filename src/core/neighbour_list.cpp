@@ -83,15 +83,21 @@ void NeighbourList::build_lists(const std::vector<Vec>& pos, bool parallel, cons
   if (static_cast<int>(stage_.size()) < nthreads) stage_.resize(nthreads);
   begin_.resize(n);
   end_.resize(n);
+  // The chunks are dealt as the pair loop deals its stripes (core/stripe_dealer.hpp): each
+  // thread a contiguous run of about equal particles, the rest taken from the others' backs. A
+  // shared counter of chunks would be claimed by both cores in turn, and their adjacent chunks'
+  // begin and end share cache lines.
+  chunk_start_.resize(static_cast<std::size_t>(nchunk) + 1);
+  for (int k = 0; k <= nchunk; ++k) chunk_start_[k] = start[std::min(ncell, k * kCellsPerChunk)];
   for (;;) {
     std::atomic<std::size_t> cursor{0};
     const std::size_t capacity = index_.size();
     std::uint32_t longest = 0;
+    dealer_.deal(chunk_start_, 0, 1, nthreads);
 #pragma omp parallel num_threads(nthreads) if (parallel) reduction(max : longest)
     {
       std::vector<std::uint32_t>& buf = stage_[omp_get_thread_num()];
-#pragma omp for schedule(dynamic, 1)
-      for (int k = 0; k < nchunk; ++k) {
+      dealer_.sweep([&](int k) {
         std::size_t used = 0;
         const int c_begin = k * kCellsPerChunk, c_end = std::min(ncell, (k + 1) * kCellsPerChunk);
         for (int c = c_begin; c < c_end; ++c) {
@@ -128,15 +134,15 @@ void NeighbourList::build_lists(const std::vector<Vec>& pos, bool parallel, cons
         // A chunk without entries claims nothing (its begin = end = 0): the claims are atomic
         // adds on one word that both cores want, and with the walls alone listed (the lanes'
         // cases) most chunks have none.
-        if (used == 0) continue;
+        if (used == 0) return;
         const std::size_t base = cursor.fetch_add(used, std::memory_order_relaxed);
-        if (base + used > capacity) continue;  // counted only: the sweep is repeated
+        if (base + used > capacity) return;  // counted only: the sweep is repeated
         std::copy(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(used), index_.begin() + static_cast<std::ptrdiff_t>(base));
         for (std::uint32_t i = start[c_begin]; i < start[c_end]; ++i) {
           begin_[i] += static_cast<std::uint32_t>(base);
           end_[i] += static_cast<std::uint32_t>(base);
         }
-      }
+      });
     }
     const std::size_t total = cursor.load();
     if (total > std::numeric_limits<std::uint32_t>::max())

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/neighbour_grid.hpp"
+#include "core/stripe_dealer.hpp"
 
 namespace sedsph {
 
@@ -86,6 +87,8 @@ class NeighbourList {
   double built_err_ = 0;
   // build(): each thread's staging buffer for the lists of one chunk of cells
   std::vector<std::vector<std::uint32_t>> stage_;
+  std::vector<std::uint32_t> chunk_start_;  // the chunks' first particles, and the end
+  StripeDealer dealer_;
 };
 
 }  // namespace sedsph

@@ -20,6 +20,10 @@ namespace sedsph {
 
 class StripeDealer {
  public:
+  StripeDealer() = default;
+  // A deal lives within one parallel region: a copy starts without one (its owner is copyable).
+  StripeDealer(const StripeDealer&) {}
+  StripeDealer& operator=(const StripeDealer&) { return *this; }
   // Before the parallel region, by one thread: the shares of the stripes s = first, first + step,
   // ... < stripes (stripe_start: their first particles, and the end) among `threads` threads.
   void deal(const std::vector<std::uint32_t>& stripe_start, int first, int step, int threads) {
