@@ -178,14 +178,17 @@ bool NeighbourList::valid(const std::vector<Vec>& pos) const {
   if (!(limit > 0)) return false;
   const double limit2 = limit * limit;
   const std::size_t n = pos.size();
-  bool ok = true;
-#pragma omp parallel for reduction(&& : ok) schedule(static) if (n >= kParallelLoopMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    Vec b;
-    for (int k = 0; k < kDim; ++k) b[k] = built_at_[i][k];
-    ok = ok && norm2(grid_.separation(pos[i], b)) <= limit2;  // NaN: false
-  }
-  return ok;
+  std::atomic<bool> ok{true};
+  check_loop_.ranges(n, [&](std::size_t begin, std::size_t end) {
+    bool all = true;
+    for (std::size_t i = begin; i < end; ++i) {
+      Vec b;
+      for (int k = 0; k < kDim; ++k) b[k] = built_at_[i][k];
+      all = all && norm2(grid_.separation(pos[i], b)) <= limit2;  // NaN: false
+    }
+    if (!all) ok.store(false, std::memory_order_relaxed);
+  });
+  return ok.load();
 }
 
 }  // namespace sedsph

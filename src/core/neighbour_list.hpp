@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/balanced_loop.hpp"
 #include "core/neighbour_grid.hpp"
 #include "core/stripe_dealer.hpp"
 
@@ -89,6 +90,7 @@ class NeighbourList {
   std::vector<std::vector<std::uint32_t>> stage_;
   std::vector<std::uint32_t> chunk_start_;  // the chunks' first particles, and the end
   StripeDealer dealer_;
+  mutable BalancedLoop check_loop_;  // valid()'s sharing (a const check)
 };
 
 }  // namespace sedsph

@@ -3,6 +3,7 @@
 //          stress, sediment concentration C (MODEL.md §4-§6);
 //  pass 2 (ForcePass): momentum (P-10) and continuity (P-9), boundary forces, time-step data.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <type_traits>
@@ -784,18 +785,17 @@ void Simulation::update_rheology(std::uint32_t* neighbours) {
   // before a re-sort is written out or read back after a restart). With the lagged rheology the
   // fluid's viscosity and yield stress from the lagged shear rate and the current pressure (the
   // force pass then writes the shear rate, C and the SPS stress that the next evaluation lags).
-#pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (need_gradient_ && p.kind[i] == Kind::Fluid) continue;
+  loop_.each(n, [&](std::size_t i) {
+    if (need_gradient_ && p.kind[i] == Kind::Fluid) return;
     if (lagged_rheology_ && p.kind[i] == Kind::Fluid) {
       const PhaseData& ph = phases_[p.phase[i]];
       p.tau_y[i] = ph.sediment ? yield_stress(ph, p, i) : 0.0;
       p.eta[i] = ph.sediment ? rheology::hbp_viscosity(p.shear_lagged[i], p.tau_y[i], ph.hbp) : ph.nu * p.rho[i];
-      continue;
+      return;
     }
     p.eta[i] = p.kind[i] == Kind::Fluid ? cfg_.phases[p.phase[i]].nu * p.rho[i] : 0.0;
     if (p.rheology_fields) { p.conc[i] = 0; p.shear_rate[i] = 0; p.tau_y[i] = 0; p.sps[i] = {}; }
-  }
+  });
 }
 
 void Simulation::compute_rates(double /*t*/) {
@@ -804,8 +804,7 @@ void Simulation::compute_rates(double /*t*/) {
   const std::size_t n = p.size();
   // pressure from the EOS, and the per-particle inputs of the force pass
   pair_in_.resize(n);
-#pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
-  for (std::size_t i = 0; i < n; ++i) {
+  loop_.each(n, [&](std::size_t i) {
     const bool active = p.kind[i] == Kind::Fluid || cfg_.boundary == BoundaryMethod::Dynamic;
     p.press[i] = active ? eos_[p.phase[i]].pressure(p.rho[i], p.background_pressure(i)) : 0.0;
     if (p.kind[i] == Kind::Boundary && cfg_.boundary == BoundaryMethod::Dynamic)
@@ -814,7 +813,7 @@ void Simulation::compute_rates(double /*t*/) {
     pair_in_.inv_rho[i] = inv_rho;
     pair_in_.p_rho2[i] = p.press[i] * inv_rho * inv_rho;
     pair_in_.sound[i] = eos_[p.phase[i]].sound_speed(p.rho[i]);
-  }
+  });
   force_totals_.assign(static_cast<std::size_t>(std::max(1, omp_get_max_threads())), ForceTotals{});
   const bool implicit = cfg_.viscous_update == ViscousUpdate::Implicit;
   // the implicit rows sized by the gradient pass's neighbour counts (else at each list build)
@@ -846,12 +845,11 @@ void Simulation::compute_rates(double /*t*/) {
       pair_in_.sps_xx.resize(n);
       pair_in_.sps_xz.resize(n);
       pair_in_.sps_zz.resize(n);
-#pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
-      for (std::size_t i = 0; i < n; ++i) {
+      loop_.each(n, [&](std::size_t i) {
         pair_in_.sps_xx[i] = sps_in[i].xx;
         pair_in_.sps_xz[i] = sps_in[i].xz;
         pair_in_.sps_zz[i] = sps_in[i].zz;
-      }
+      });
     }
     auto force_pass_with = [&](auto mix, auto fused, auto extras, auto xsph) {
       ForcePass<decltype(mix)::value, decltype(fused)::value, decltype(extras)::value, decltype(xsph)::value> f{p, phases_, cfg_, wall_, eos_, pair_in_, p, force_totals_, h, eta2,
@@ -902,15 +900,21 @@ void Simulation::compute_rates(double /*t*/) {
   }
   courant_at_ = all.courant_at;
   viscous_at_ = all.viscous_at;
-  double fmax2 = 0, cmax = 0, smax = all.sigma, numax = std::max(0.0, all.viscous);
-#pragma omp parallel for reduction(max : fmax2, cmax, numax) schedule(static) if (n >= kParallelLoopMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (p.kind[i] != Kind::Fluid) continue;
-    fmax2 = std::max(fmax2, norm2(p.acc[i]));  // (one square root at the end: the same maximum)
-    cmax = std::max(cmax, pair_in_.sound[i]);
-    // the yield stress outside the laminar term is explicit: its viscosity bounds the step too
-    if (!eta_yield_.empty()) numax = std::max(numax, (p.eta[i] + eta_yield_[i]) * pair_in_.inv_rho[i]);
-  }
+  std::atomic<double> fmax2_all{0.0}, cmax_all{0.0}, numax_all{std::max(0.0, all.viscous)};
+  loop_.ranges(n, [&](std::size_t b, std::size_t e) {
+    double f2 = 0, c = 0, nu = 0;
+    for (std::size_t i = b; i < e; ++i) {
+      if (p.kind[i] != Kind::Fluid) continue;
+      f2 = std::max(f2, norm2(p.acc[i]));  // (one square root at the end: the same maximum)
+      c = std::max(c, pair_in_.sound[i]);
+      // the yield stress outside the laminar term is explicit: its viscosity bounds the step too
+      if (!eta_yield_.empty()) nu = std::max(nu, (p.eta[i] + eta_yield_[i]) * pair_in_.inv_rho[i]);
+    }
+    atomic_max(fmax2_all, f2);
+    atomic_max(cmax_all, c);
+    atomic_max(numax_all, nu);
+  });
+  const double fmax2 = fmax2_all.load(), cmax = cmax_all.load(), smax = all.sigma, numax = numax_all.load();
   const double fmax = std::sqrt(fmax2);
   bounds_.force = fmax > 0 ? std::sqrt(h / fmax) : HUGE_VAL;
   bounds_.courant = h / (cmax + h * smax);

@@ -1,10 +1,12 @@
 #include "solver/simulation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <sstream>
 
+#include "core/balanced_loop.hpp"
 #include "core/threads.hpp"
 #include "solver/setup.hpp"
 
@@ -173,16 +175,15 @@ double Simulation::next_dt(const TimeStepBounds& b, DtLimit& limit) const {
 // Prescribed motion: wall particles move with their wall's velocity while it is active.
 void Simulation::move_boundaries(double t_from, double t_to) {
   const std::size_t n = p_.size();
-#pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (p_.kind[i] != Kind::Boundary || p_.motion[i] == 0) continue;
+  loop_.each(n, [&](std::size_t i) {
+    if (p_.kind[i] != Kind::Boundary || p_.motion[i] == 0) return;
     const WallConfig& w = cfg_.walls[p_.motion[i] - 1];
     const double a = std::clamp(t_from, w.start_time, w.stop_time);
     const double b = std::clamp(t_to, w.start_time, w.stop_time);
     p_.pos[i] = p_.pos0[i] + w.velocity * (b - a);
     const bool active = t_to >= w.start_time && t_to < w.stop_time;
     p_.vel[i] = active ? w.velocity : Vec{};
-  }
+  });
 }
 
 double Simulation::step() {
@@ -195,17 +196,15 @@ double Simulation::step() {
   // The rates at t_n were evaluated at the end of the previous step (or in the constructor).
   TimeStepBounds b0 = bounds_;
   const bool implicit = cfg_.viscous_update == ViscousUpdate::Implicit;
-#pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
-  for (std::size_t i = 0; i < n; ++i) {
+  loop_.each(n, [&](std::size_t i) {
     p.pos0[i] = p.pos[i]; p.vel0[i] = p.vel[i]; p.rho0[i] = p.rho[i];
     keep_lagged(i);  // the lagged SPS stress and rheology: the last evaluation's
     if (p.kind[i] == Kind::Fluid) p.vel[i] = p.vel0[i] + p.acc[i] * (0.5 * dt);
-  }
+  });
   // The half-step velocities get their viscous part too (with the start-of-step viscosities), so
   // that the half-step shear rates, and the viscosities from them, are those of a viscous flow.
   if (implicit) implicit_viscosity(0.5 * dt, 0);
-#pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
-  for (std::size_t i = 0; i < n; ++i) {
+  loop_.each(n, [&](std::size_t i) {
     if (p.kind[i] == Kind::Fluid) {
       p.rho[i] = p.rho0[i] + 0.5 * dt * p.drho[i];
       p.pos[i] = p.pos0[i] + (p.vel0[i] + p.correction(i)) * (0.5 * dt);
@@ -213,23 +212,21 @@ double Simulation::step() {
     } else if (dbc) {
       p.rho[i] = std::max(p.rho0[i] + 0.5 * dt * p.drho[i], eos_[p.phase[i]].rho0);
     }
-  }
+  });
   move_boundaries(time_, time_ + 0.5 * dt);
   remove_escaped();
   update_neighbours(false);
   compute_rates(time_ + 0.5 * dt);
   TimeStepBounds b1 = bounds_;
   const std::size_t n1 = p.size();
-#pragma omp parallel for schedule(static) if (n1 >= kParallelLoopMin)
-  for (std::size_t i = 0; i < n1; ++i) {
+  loop_.each(n1, [&](std::size_t i) {
     if (p.kind[i] == Kind::Fluid) p.vel[i] = p.vel0[i] + p.acc[i] * dt;
     keep_lagged(i);
-  }
+  });
   // The laminar term taken implicitly over the whole step, at the half-step configuration, with
   // numerics.implicit_picard re-evaluations of the viscosities from the solved velocities.
   if (implicit) implicit_viscosity(dt, cfg_.implicit_picard);
-#pragma omp parallel for schedule(static) if (n1 >= kParallelLoopMin)
-  for (std::size_t i = 0; i < n1; ++i) {
+  loop_.each(n1, [&](std::size_t i) {
     if (p.kind[i] == Kind::Fluid) {
       p.pos[i] = p.pos0[i] + (p.vel0[i] + p.vel[i]) * (0.5 * dt) + p.correction(i) * dt;
       neighbours_.wrap(p.pos[i]);
@@ -239,7 +236,7 @@ double Simulation::step() {
       const double eps = -p.drho[i] / p.rho[i] * dt;
       p.rho[i] = std::max(p.rho0[i] * (2.0 - eps) / (2.0 + eps), eos_[p.phase[i]].rho0);
     }
-  }
+  });
   move_boundaries(time_, time_ + dt);
   time_ += dt;
   ++steps_;
@@ -277,9 +274,13 @@ double Simulation::step() {
 void Simulation::remove_escaped() {
   const std::size_t n = p_.size();
   auto escapes = [&](std::size_t i) { return p_.kind[i] == Kind::Fluid && !cfg_.domain.contains(p_.pos[i]); };
-  std::size_t count = 0;
-#pragma omp parallel for reduction(+ : count) schedule(static) if (n >= kParallelLoopMin)
-  for (std::size_t i = 0; i < n; ++i) count += escapes(i);
+  std::atomic<std::size_t> escaping{0};
+  loop_.ranges(n, [&](std::size_t b, std::size_t e) {
+    std::size_t c = 0;
+    for (std::size_t i = b; i < e; ++i) c += escapes(i);
+    if (c) escaping.fetch_add(c, std::memory_order_relaxed);
+  });
+  const std::size_t count = escaping.load();
   if (!count) return;  // the usual case: no allocation in the step
   std::vector<std::uint8_t> flag(n, 0);
   for (std::size_t i = 0; i < n; ++i) flag[i] = escapes(i);
@@ -304,12 +305,13 @@ void Simulation::validate_state() const {
     return p_.kind[i] == Kind::Fluid && (!finite(i) || std::fabs(p_.rho[i] / eos_[p_.phase[i]].rho0 - 1.0) > cfg_.density_band);
   };
   // the first bad particle in index order, whatever the threads (the diagnostic names it)
-  std::size_t first = n;
-#pragma omp parallel for reduction(min : first) schedule(static) if (n >= kParallelLoopMin)
-  for (std::size_t i = 0; i < n; ++i)
-    if (bad(i)) first = std::min(first, i);
-  if (first == n) return;
-  const std::size_t i = first;
+  std::atomic<std::size_t> first{n};
+  loop_.ranges(n, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i)
+      if (bad(i)) { atomic_min(first, i); return; }  // (the first of its range)
+  });
+  if (first.load() == n) return;
+  const std::size_t i = first.load();
   const double r = p_.rho[i] / eos_[p_.phase[i]].rho0;
   const bool finite_i = finite(i);
   std::ostringstream os;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/balanced_loop.hpp"
 #include "core/neighbour_list.hpp"
 #include "core/particles.hpp"
 #include "io/config.hpp"
@@ -174,6 +175,7 @@ class Simulation {
   DtLimit limit_ = DtLimit::Courant;
   std::size_t escaped_ = 0, initial_fluid_ = 0;
   bool serial_ = false;
+  mutable BalancedLoop loop_;  // the per-particle loops' sharing (validate_state() is const)
   bool lanes_ = true;
   // The force pass can run in the pair loop's lanes (a one-phase water case without the implicit
   // update, shifting, extrapolated walls or periodic x). If no gradient pass runs either, every

@@ -11,6 +11,7 @@
 #include <omp.h>
 
 #include "core/particles.hpp"
+#include "core/balanced_loop.hpp"
 #include "core/stripe_dealer.hpp"
 #include "core/threads.hpp"
 
@@ -100,4 +101,42 @@ TEST(Threads, StripeDealerSweepsEveryStripeOnce) {
         EXPECT_LE(slow, 2) << "the slow thread swept " << slow << " stripes, team of " << team;
       }
     }
+}
+
+// The balanced per-particle loop visits every index exactly once, whatever the threads and the
+// size (below and above kParallelLoopMin, a partial last block), and a slow thread's blocks are
+// taken by the others; its range reductions give the exact minimum and maximum.
+TEST(Threads, BalancedLoopVisitsEveryParticleOnce) {
+  const int saved = omp_get_max_threads();
+  for (int team : {1, 2, 3})
+    for (std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{1000}, sedsph::kParallelLoopMin, std::size_t{20011}}) {
+      omp_set_num_threads(team);
+      sedsph::BalancedLoop loop;
+      std::vector<int> seen(n, 0);
+      std::vector<int> by(n, -1);
+      loop.each(n, [&](std::size_t i) {
+        if (i == 0 && omp_get_thread_num() == 0 && team > 1 && n >= sedsph::kParallelLoopMin)
+          std::this_thread::sleep_for(std::chrono::milliseconds(30));
+#pragma omp atomic
+        ++seen[i];
+        by[i] = omp_get_thread_num();
+      });
+      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(seen[i], 1) << "index " << i << " of " << n << ", team of " << team;
+      if (team > 1 && n > 5 * 2048) {
+        // thread 0 slept in its first block: the others took the rest of its part (without the
+        // taking, with 2 threads it would run its whole half)
+        const auto slow = static_cast<std::size_t>(std::count(by.begin(), by.end(), 0));
+        EXPECT_LT(slow, n / static_cast<std::size_t>(team)) << "n = " << n << ", team of " << team;
+      }
+      std::atomic<std::size_t> lo{n};
+      std::atomic<double> hi{-1.0};
+      loop.ranges(n, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i)
+          if (i % 997 == 5) { sedsph::atomic_min(lo, i); break; }
+        if (e > b) sedsph::atomic_max(hi, static_cast<double>(e - 1));
+      });
+      EXPECT_EQ(lo.load(), n > 5 ? std::size_t{5} : n);
+      EXPECT_EQ(hi.load(), n ? static_cast<double>(n - 1) : -1.0);
+    }
+  omp_set_num_threads(saved);
 }
