@@ -65,7 +65,7 @@ check-tsan: deps-sanitizers
 	  -DOpenMP_omp_LIBRARY=/usr/lib/llvm-14/lib/libomp.so
 	cmake --build build-tsan -j $(JOBS) --target unit_tests sedsph
 	export OMP_NUM_THREADS=2 OMP_TOOL_LIBRARIES=/usr/lib/llvm-14/lib/libarcher.so TSAN_OPTIONS='halt_on_error=1 ignore_noninstrumented_modules=1'; \
-	  build-tsan/tests/unit_tests --gtest_filter='Operators.*:NeighbourGrid.*:NeighbourList.*:Threads.ParallelPermutation*:Threads.StripeDealer*' && \
+	  build-tsan/tests/unit_tests --gtest_filter='Operators.*:NeighbourGrid.*:NeighbourList.*:Threads.ParallelPermutation*:Threads.StripeDealer*:Threads.BalancedLoop*' && \
 	  build-tsan/sedsph run cases/granular_collapse.toml --out build-tsan/run --force -q \
 	    --set numerics.dx=0.004 --set run.end_time=0.01 --threads 2 && \
 	  build-tsan/sedsph run cases/dambreak_koshizuka.toml --out build-tsan/run_ko --force -q --threads 2 \
