@@ -3,8 +3,8 @@
 // into blocks, each thread starting on the blocks of its schedule(static) part, so that it
 // touches the data its core already holds, and taking blocks from the back of another thread's
 // part once its own are done. With schedule(static) a loop lasts as long as the slower core's
-// half: on this project's VM one vCPU runs up to 1.4x slower than the other at times, and then
-// those loops scaled 1.3x on 2 threads while the stealing pair loop reached the cores' capacity.
+// half, and on this project's VM one vCPU runs up to 1.4x slower than the other at times; with
+// equal cores the two schedules cost the same (docs/PERFORMANCE.md, seventh session).
 // Which thread runs a block never changes a result: each block's particles are independent.
 #pragma once
 #include <algorithm>
