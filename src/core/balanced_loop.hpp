@@ -57,10 +57,11 @@ class BalancedLoop {
     });
   }
 
- private:
-  // particles per block: a few microseconds of work, so that the last block taken leaves the
+  // particles per block: some ten microseconds of work, so that the last block taken leaves the
   // other thread a short wait, and a claim (one atomic on the thread's own cache line) is cheap
   static constexpr std::size_t kBlock = 2048;
+
+ private:
   std::vector<std::uint32_t> start_;
   StripeDealer dealer_;
 };

@@ -122,7 +122,7 @@ TEST(Threads, BalancedLoopVisitsEveryParticleOnce) {
         by[i] = omp_get_thread_num();
       });
       for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(seen[i], 1) << "index " << i << " of " << n << ", team of " << team;
-      if (team > 1 && n > 5 * 2048) {
+      if (team > 1 && n > 5 * sedsph::BalancedLoop::kBlock) {
         // thread 0 slept in its first block: the others took the rest of its part (without the
         // taking, with 2 threads it would run its whole half)
         const auto slow = static_cast<std::size_t>(std::count(by.begin(), by.end(), 0));
