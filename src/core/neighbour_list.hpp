@@ -57,6 +57,18 @@ class NeighbourList {
   // [stripe_starts()[s], stripe_starts()[s+1]); a list entry j of a particle of stripe s lies in
   // stripe s or s + 1.
   const std::vector<std::uint32_t>& stripe_starts() const { return stripe_start_; }
+  // The pair loop's grains: tile t holds the cells [tile_cells()[t], tile_cells()[t+1]) and the
+  // particles [tile_starts()[t], tile_starts()[t+1]): kTileCells cells of one column (a whole
+  // row with periodic x). A tile's list entries lie in its own cells, the cell above it and the
+  // next column's cells from one below it to one above it, so two tiles of one colour (the
+  // parities of their column and of their place in it) never reach one particle: kTileCells >= 2
+  // keeps the tiles two apart in a column disjoint. colour_tiles(c): the tiles of colour c
+  // (0..3) that hold particles, in order. With tiles instead of whole columns, a water column a
+  // few dozen cells wide still gives the threads a few hundred grains per colour to share.
+  static constexpr int kTileCells = 8;
+  const std::vector<std::uint32_t>& tile_cells() const { return tile_cell_; }
+  const std::vector<std::uint32_t>& tile_starts() const { return tile_start_; }
+  const std::vector<std::uint32_t>& colour_tiles(int c) const { return colour_tiles_[static_cast<std::size_t>(c)]; }
   // The cells of the build: the particles are in their order (cell_start ranges). While the list
   // is valid, every pair within the support lies in the 3x3 cells around i's build cell (cells
   // are support + skin wide, and each particle is within skin/2 of its build position).
@@ -82,6 +94,8 @@ class NeighbourList {
   std::uint32_t longest_ = 0;
   std::vector<std::uint8_t> listed_;  // the particles with lists (empty: all)
   std::vector<std::uint32_t> stripe_start_{0, 0};
+  std::vector<std::uint32_t> tile_cell_{0, 0}, tile_start_{0, 0};
+  std::array<std::vector<std::uint32_t>, 4> colour_tiles_;
   // The positions at the build, in single precision (half the memory; valid() allows for the
   // rounding: built_err_ bounds |stored - exact| for every particle).
   std::vector<std::array<float, kDim>> built_at_;

@@ -14,9 +14,9 @@
 // in the per-particle array) and  void finish(const Side&, const Local&)  (called when i's sweep
 // is done); its pair function is then  pair_both(const Side&, nb, Acc& acc_i, Local& local_i,
 // Acc& acc_j). One that keeps per-thread reductions may define  void bind_thread(int)  (called on
-// the stripe's copy with the running thread's number). One that never reads Neighbour::W says so
+// the tile's copy with the running thread's number). One that never reads Neighbour::W says so
 // with  static constexpr bool kNeedsKernelValue = false  (the loop then leaves W at 0). The loop
-// runs each stripe's pairs on a copy of the interaction: its members and i's context are then locals,
+// runs each tile's pairs on a copy of the interaction: its members and i's context are then locals,
 // which the stores to the neighbours' accumulators cannot alias, so the compiler keeps them in
 // registers instead of reloading them after every store.
 // Lanes: an interaction with  static constexpr bool kLanes = true  (and the members below) runs in
@@ -30,14 +30,15 @@
 // a type LaneLocal and  void merge(Local&, const LaneLocal&),  and
 //   LaneMask pair_lanes(const View& view, const Side& si, LaneNeighbour& nb, AccT<Lanes>& ai,
 //                       LaneLocal& li, AccT<Lanes>& aj)
-// (view: what  lane_view()  returns, taken once per stripe)
+// (view: what  lane_view()  returns, taken once per tile)
 // which adds the lanes' terms (aj starts at zero: the loop adds it to the j's), takes the lanes
 // it leaves to pair_both out of nb.in and returns them; the loop then calls pair_both for each.
 // The pairs come from a NeighbourList that is valid for the positions (without the pairs of two
 // passive particles, if it was built so: the solver's list has no wall-wall pair). The loop visits each pair
-// once (the list is halved) and keeps every particle's accumulator in an array; stripes of cells
-// of one colour run in parallel (a pair reaches at most the next stripe, so no two threads write
-// to one particle), so the order of every sum, and the results, do not depend on the threads.
+// once (the list is halved) and keeps every particle's accumulator in an array; tiles of cells
+// of one colour run in parallel (NeighbourList::tile_starts: no two of them reach one particle,
+// so no two threads write to one), one colour after the other, each tile's particles in order:
+// the order of every sum, and the results, do not depend on the threads.
 #pragma once
 #include <cmath>
 #include <cstdint>
@@ -54,6 +55,8 @@
 namespace sedsph {
 
 struct SerialPolicy {};
+// the symmetric modes' colours of tiles (NeighbourList::colour_tiles)
+inline constexpr int kColours = 4;
 struct OpenMPPolicy {};
 
 // One neighbour j of i: r_ij = r_i - r_j (minimum image), r2 = |r_ij|^2, r = |r_ij|, and, when the
@@ -153,7 +156,7 @@ void for_each_pair_list(Policy, const NeighbourList& list, const std::vector<Vec
   // (about a third fall outside it) and only the index of an accepted one is kept; then r_ij,
   // r, F and W of the accepted ones are computed, once for both sides' terms; then the
   // interaction runs on them, in the list's order (docs/PERFORMANCE.md).
-  // (inlined into the stripe's loop: see by_list below)
+  // (inlined into the tile's loop: see by_list below)
   auto do_particle = [&](const Interaction& f, std::uint32_t i) __attribute__((always_inline)) {
     thread_local std::vector<Neighbour> nb;
     thread_local std::vector<std::uint32_t> cand;  // the test writes 4 bytes per entry
@@ -203,30 +206,28 @@ void for_each_pair_list(Policy, const NeighbourList& list, const std::vector<Vec
     }
     acc[i] = ai;
   };
-  // Begin, even stripes, odd stripes, end: a stripe's pairs write to it and to the next stripe
-  // only. One parallel region for the four loops (its barriers cost less than four forks; the
-  // small granular cases run a pass in a few hundred microseconds).
-  const auto& stripe = list.stripe_starts();
-  const int ns = static_cast<int>(stripe.size()) - 1;
-  auto sweep_colour = [&](int s) {
+  // Begin, the tiles of each colour in turn, end: two tiles of one colour never write to one
+  // particle (NeighbourList::tile_starts). One parallel region for the loops (its barriers cost
+  // less than forks; the small granular cases run a pass in a few hundred microseconds).
+  const auto& tile = list.tile_starts();
+  auto sweep_tile = [&](int t) {
     Interaction local = ia;
-    // an interaction that keeps per-thread reductions learns its thread once per stripe
+    // an interaction that keeps per-thread reductions learns its thread once per tile
     if constexpr (requires { local.bind_thread(0); }) local.bind_thread(omp_get_thread_num());
-    for (std::uint32_t i = stripe[s]; i < stripe[s + 1]; ++i) do_particle(local, i);
+    for (std::uint32_t i = tile[t]; i < tile[t + 1]; ++i) do_particle(local, i);
   };
   if constexpr (std::is_same_v<Policy, OpenMPPolicy>) {
-    static StripeDealer colour[2];  // (core/stripe_dealer.hpp)
-    colour[0].deal(list.stripe_starts(), 0, 2, omp_get_max_threads());
-    colour[1].deal(list.stripe_starts(), 1, 2, omp_get_max_threads());
+    static StripeDealer colour[kColours];  // (core/stripe_dealer.hpp)
+    for (int c = 0; c < kColours; ++c) colour[c].deal(tile, list.colour_tiles(c), omp_get_max_threads());
 #pragma omp parallel
     {
 #pragma omp for schedule(static)
       for (std::uint32_t i = 0; i < n; ++i)
         if (ia.wants(i)) acc[i] = ia.begin(i);
-      colour[0].sweep(sweep_colour);
+      for (int c = 0; c < kColours; ++c) {
+        colour[c].sweep(sweep_tile);
 #pragma omp barrier
-      colour[1].sweep(sweep_colour);
-#pragma omp barrier
+      }
 #pragma omp for schedule(static)
       for (std::uint32_t i = 0; i < n; ++i)
         if (ia.wants(i)) ia.end(i, acc[i]);
@@ -234,8 +235,8 @@ void for_each_pair_list(Policy, const NeighbourList& list, const std::vector<Vec
   } else {
     for (std::uint32_t i = 0; i < n; ++i)
       if (ia.wants(i)) acc[i] = ia.begin(i);
-    for (int s = 0; s < ns; s += 2) sweep_colour(s);
-    for (int s = 1; s < ns; s += 2) sweep_colour(s);
+    for (int c = 0; c < kColours; ++c)
+      for (const std::uint32_t t : list.colour_tiles(c)) sweep_tile(static_cast<int>(t));
     for (std::uint32_t i = 0; i < n; ++i)
       if (ia.wants(i)) ia.end(i, acc[i]);
   }
@@ -243,8 +244,8 @@ void for_each_pair_list(Policy, const NeighbourList& list, const std::vector<Vec
 
 // The lanes mode (see the top of this file). The accumulators are one array per field, so that
 // kLanes consecutive j's are one vector; i's lane sums are added to its own at the end of its
-// sweep. The stripes and their colours are those of the list mode (a column's forward cells lie
-// in it and the next column).
+// sweep. The tiles and their colours are those of the list mode (a cell's forward cells are the
+// list's: the one above it and three of the next column).
 template <class Policy, class Kernel, class Interaction>
 void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
                          const Interaction& ia) {
@@ -284,7 +285,7 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
         throw std::logic_error("for_each_pair: a particle outside the lanes without a list");
 
   // i through its list (the particles that lanes_for(i) leaves out: few, the walls). Both sweeps
-  // are inlined into the stripe's loop: the stripe's copy of the interaction then never has its
+  // are inlined into the tile's loop: the tile's copy of the interaction then never has its
   // address taken, so the compiler knows that no store reaches it and keeps its members in
   // registers across the blocks (0.95-0.98x on the comparison cases).
   auto by_list = [&](const Interaction& f, std::uint32_t i) __attribute__((always_inline)) {
@@ -368,7 +369,6 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
     f.finish(ci, li);
     put(i, ai_rest);
   };
-  const int ns = grid.stripes(), per = grid.cells_per_stripe();
   // With cells ordered along their columns (NeighbourGrid::set_ordered_cells), each range is
   // sorted by z at the build, and trimmed to the particles whose z there is within support +
   // skin of i's: while the list is valid every particle is within skin/2 of its build position,
@@ -380,11 +380,12 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
   const auto* built = list.built_at().data();
   const int axis = grid.stripe_axis();
   const double reach = list.support() + list.skin();
-  auto sweep_colour = [&](int s) {
+  const auto& tile_cell = list.tile_cells();
+  auto sweep_tile = [&](int t) {
     Interaction local = ia;
     if constexpr (requires { local.bind_thread(0); }) local.bind_thread(omp_get_thread_num());
     const auto view = local.lane_view();
-    for (int c = s * per; c < (s + 1) * per; ++c) {
+    for (int c = static_cast<int>(tile_cell[t]); c < static_cast<int>(tile_cell[t + 1]); ++c) {
       const int cx = grid.cell_x(c), cz = grid.cell_z(c);
       const std::uint32_t end0 = start[c + (cz + 1 < nz ? 2 : 1)];
       std::uint32_t begin1 = 0, end1 = 0;
@@ -420,24 +421,23 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
     ia.end(i, a);
   };
   if constexpr (std::is_same_v<Policy, OpenMPPolicy>) {
-    static StripeDealer colour[2];  // (core/stripe_dealer.hpp)
-    colour[0].deal(list.stripe_starts(), 0, 2, omp_get_max_threads());
-    colour[1].deal(list.stripe_starts(), 1, 2, omp_get_max_threads());
+    static StripeDealer colour[kColours];  // (core/stripe_dealer.hpp)
+    for (int c = 0; c < kColours; ++c) colour[c].deal(list.tile_starts(), list.colour_tiles(c), omp_get_max_threads());
 #pragma omp parallel
     {
 #pragma omp for schedule(static)
       for (std::uint32_t i = 0; i < n; ++i) begin_all(i);
-      colour[0].sweep(sweep_colour);
+      for (int c = 0; c < kColours; ++c) {
+        colour[c].sweep(sweep_tile);
 #pragma omp barrier
-      colour[1].sweep(sweep_colour);
-#pragma omp barrier
+      }
 #pragma omp for schedule(static)
       for (std::uint32_t i = 0; i < n; ++i) end_all(i);
     }
   } else {
     for (std::uint32_t i = 0; i < n; ++i) begin_all(i);
-    for (int s = 0; s < ns; s += 2) sweep_colour(s);
-    for (int s = 1; s < ns; s += 2) sweep_colour(s);
+    for (int c = 0; c < kColours; ++c)
+      for (const std::uint32_t t : list.colour_tiles(c)) sweep_tile(static_cast<int>(t));
     for (std::uint32_t i = 0; i < n; ++i) end_all(i);
   }
 }

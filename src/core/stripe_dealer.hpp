@@ -27,29 +27,16 @@ class StripeDealer {
   // Before the parallel region, by one thread: the shares of the stripes s = first, first + step,
   // ... < stripes (stripe_start: their first particles, and the end) among `threads` threads.
   void deal(const std::vector<std::uint32_t>& stripe_start, int first, int step, int threads) {
+    const int ns = static_cast<int>(stripe_start.size()) - 1;
+    items_ = nullptr;
     first_ = first;
     step_ = step;
-    if (threads > capacity_) {
-      share_ = std::make_unique<Share[]>(static_cast<std::size_t>(threads));
-      capacity_ = threads;
-    }
-    threads_ = threads;
-    const int ns = static_cast<int>(stripe_start.size()) - 1;
-    const std::uint64_t n = stripe_start.back();
-    const std::uint64_t part = std::max<std::uint64_t>(1, (n + static_cast<std::uint64_t>(threads) - 1) / static_cast<std::uint64_t>(threads));
-    // (the owner of a stripe never decreases along the stripes: each share is one range of q)
-    std::uint32_t q = 0;
-    const auto count = static_cast<std::uint32_t>(ns > first ? (ns - first + step - 1) / step : 0);
-    for (int t = 0; t < threads; ++t) {
-      const std::uint32_t front = q;
-      while (q < count) {
-        const int s = first + static_cast<int>(q) * step;
-        const std::uint64_t middle = (std::uint64_t{stripe_start[s]} + stripe_start[s + 1]) / 2;
-        if (std::min<std::uint64_t>(middle / part, static_cast<std::uint64_t>(threads - 1)) != static_cast<std::uint64_t>(t)) break;
-        ++q;
-      }
-      share_[t].v.store(pack(front, q), std::memory_order_relaxed);
-    }
+    deal_count(stripe_start, static_cast<std::uint32_t>(ns > first ? (ns - first + step - 1) / step : 0), threads);
+  }
+  // The same for the stripes listed in items (ascending; the vector must outlive the sweep).
+  void deal(const std::vector<std::uint32_t>& stripe_start, const std::vector<std::uint32_t>& items, int threads) {
+    items_ = items.data();
+    deal_count(stripe_start, static_cast<std::uint32_t>(items.size()), threads);
   }
   // Inside the region, by every thread: sweep(s) for the stripes it gets. The caller puts a
   // barrier after it (the next colour, or the pass's end, must wait for every stripe).
@@ -83,14 +70,37 @@ class StripeDealer {
   }
 
  private:
+  // the shares of the stripes stripe(0 .. count)
+  void deal_count(const std::vector<std::uint32_t>& stripe_start, std::uint32_t count, int threads) {
+    if (threads > capacity_) {
+      share_ = std::make_unique<Share[]>(static_cast<std::size_t>(threads));
+      capacity_ = threads;
+    }
+    threads_ = threads;
+    const std::uint64_t n = stripe_start.back();
+    const std::uint64_t part = std::max<std::uint64_t>(1, (n + static_cast<std::uint64_t>(threads) - 1) / static_cast<std::uint64_t>(threads));
+    // (the owner of a stripe never decreases along the stripes: each share is one range of q)
+    std::uint32_t q = 0;
+    for (int t = 0; t < threads; ++t) {
+      const std::uint32_t front = q;
+      while (q < count) {
+        const int s = stripe(q);
+        const std::uint64_t middle = (std::uint64_t{stripe_start[s]} + stripe_start[s + 1]) / 2;
+        if (std::min<std::uint64_t>(middle / part, static_cast<std::uint64_t>(threads - 1)) != static_cast<std::uint64_t>(t)) break;
+        ++q;
+      }
+      share_[t].v.store(pack(front, q), std::memory_order_relaxed);
+    }
+  }
   static std::uint64_t pack(std::uint32_t front, std::uint32_t back) { return front | (std::uint64_t{back} << 32); }
   static std::uint32_t low(std::uint64_t v) { return static_cast<std::uint32_t>(v); }
   static std::uint32_t high(std::uint64_t v) { return static_cast<std::uint32_t>(v >> 32); }
-  int stripe(std::uint32_t q) const { return first_ + static_cast<int>(q) * step_; }
+  int stripe(std::uint32_t q) const { return items_ ? static_cast<int>(items_[q]) : first_ + static_cast<int>(q) * step_; }
 
+  const std::uint32_t* items_ = nullptr;  // the stripes dealt, if listed; else first + q step
   int first_ = 0, step_ = 1, threads_ = 0, capacity_ = 0;
   // per thread: the positions q of its share still to sweep, [front, back), packed in one word
-  // (stripe first + q step); one cache line each, so that a thread's own claims do not take the
+  // (stripe(q)); one cache line each, so that a thread's own claims do not take the
   // line from the other cores
   struct alignas(64) Share { std::atomic<std::uint64_t> v{0}; };
   std::unique_ptr<Share[]> share_;

@@ -379,6 +379,80 @@ TEST(NeighbourList, ValidityAllowsForSinglePrecisionBuildPositions) {
   EXPECT_GT(hidden, 0);  // the test is not vacuous: rounding does hide part of some motions
 }
 
+// The pair loop's tiles (NeighbourList::tile_starts) split the particles, and two tiles of one
+// colour never reach one particle, through the lists or through the lanes' cells (the rest of a
+// cell, the one above it, three of the next column): so two threads never write to one. A tall
+// box gives several tiles per column, and with all tiles in one colour some particles would be
+// reached twice (the colouring is needed, the check not vacuous).
+TEST(NeighbourList, TilesOfOneColourNeverReachOneParticle) {
+  for (bool periodic : {false, true}) {
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<double> ux(0.0, 0.6), uz(0.0, 2.0);
+    std::vector<Vec> pos(6000);
+    for (auto& p : pos) p = Vec{{ux(rng), uz(rng)}};
+    const Box box{Vec{{0.0, 0.0}}, Vec{{0.6, 2.0}}};
+    NeighbourList list(box, 0.05, 0.005, periodic);
+    sort_and_build(list, pos, true);
+    const NeighbourGrid& grid = list.grid();
+    const auto& start = grid.cell_start();
+    const auto& tile = list.tile_starts();
+    const auto& cells = list.tile_cells();
+    const std::size_t tiles = tile.size() - 1;
+    ASSERT_EQ(cells.size(), tile.size());
+    ASSERT_EQ(tile.front(), 0u);
+    ASSERT_EQ(tile.back(), pos.size());
+    std::vector<int> colour_of(tiles, -1);
+    for (int c = 0; c < kColours; ++c)
+      for (const std::uint32_t t : list.colour_tiles(c)) {
+        ASSERT_LT(t, tiles);
+        EXPECT_EQ(colour_of[t], -1) << "tile " << t << " in two colours";
+        colour_of[t] = c;
+      }
+    std::size_t coloured = 0;
+    for (std::size_t t = 0; t < tiles; ++t) {
+      EXPECT_EQ(tile[t], start[cells[t]]);
+      EXPECT_LE(tile[t], tile[t + 1]);
+      EXPECT_EQ(colour_of[t] >= 0, tile[t] < tile[t + 1]) << "tile " << t << ": coloured iff it holds particles";
+      coloured += colour_of[t] >= 0;
+    }
+    EXPECT_GT(coloured, periodic ? 30u : 40u);
+    // the particles tile t writes to
+    auto reached = [&](std::size_t t) {
+      std::vector<std::uint32_t> r;
+      for (std::uint32_t i = tile[t]; i < tile[t + 1]; ++i) {
+        r.push_back(i);
+        for (std::uint32_t k = list.list_begin()[i]; k < list.list_end()[i]; ++k) r.push_back(list.indices()[k]);
+      }
+      if (!periodic)  // (the lanes run on columns only)
+        for (std::uint32_t c = cells[t]; c < cells[t + 1]; ++c) {
+          const int cx = grid.cell_x(static_cast<int>(c)), cz = grid.cell_z(static_cast<int>(c));
+          auto add_cell = [&](int x, int z) {
+            if (x >= grid.cells_x() || z < 0 || z >= grid.cells_z()) return;
+            const int d = grid.cell_index(x, z);
+            for (std::uint32_t j = start[d]; j < start[d + 1]; ++j) r.push_back(j);
+          };
+          add_cell(cx, cz + 1);
+          for (int dz = -1; dz <= 1; ++dz) add_cell(cx + 1, cz + dz);
+        }
+      return r;
+    };
+    std::size_t uncoloured_clashes = 0;
+    std::vector<long> by_any(pos.size(), -1);
+    for (int c = 0; c < kColours; ++c) {
+      std::vector<long> by(pos.size(), -1);
+      for (const std::uint32_t t : list.colour_tiles(c))
+        for (const std::uint32_t j : reached(t)) {
+          EXPECT_TRUE(by[j] == -1 || by[j] == static_cast<long>(t))
+              << "particle " << j << " reached by tiles " << by[j] << " and " << t << " of colour " << c;
+          by[j] = t;
+          if (by_any[j] != -1 && by_any[j] != static_cast<long>(t)) ++uncoloured_clashes;
+          by_any[j] = t;
+        }
+    }
+    EXPECT_GT(uncoloured_clashes, 100u) << "periodic " << periodic;
+  }
+}
+
 // With ordered cells each cell's particles come in increasing z (the column's axis), so that a
 // column's consecutive cells are one z-sorted range; the order is still a permutation.
 TEST(NeighbourGrid, OrderedCellsAreSortedAlongTheColumn) {
