@@ -158,22 +158,22 @@ void NeighbourList::build_lists(const std::vector<Vec>& pos, bool parallel, cons
   stripe_start_.resize(ns + 1);
   for (int s = 0; s <= ns; ++s) stripe_start_[s] = start[static_cast<std::size_t>(s) * per];
   // Tiles (the pair loop's grains) and their colours.
-  const int tile = grid_.stripe_axis() == 1 ? kTileCells : per;
-  const int per_stripe = (per + tile - 1) / tile;
-  tile_cell_.resize(static_cast<std::size_t>(ns) * per_stripe + 1);
+  const int tile = grid_.stripe_axis() == 1 && tile_cells_ > 0 ? std::min(tile_cells_, per) : per;
+  const int tiles_per_stripe = (per + tile - 1) / tile;
+  tile_cell_.resize(static_cast<std::size_t>(ns) * tiles_per_stripe + 1);
   tile_start_.resize(tile_cell_.size());
   for (auto& c : colour_tiles_) c.clear();
   for (int s = 0; s < ns; ++s)
-    for (int b = 0; b < per_stripe; ++b) {
-      const std::size_t t = static_cast<std::size_t>(s) * per_stripe + b;
+    for (int b = 0; b < tiles_per_stripe; ++b) {
+      const std::size_t t = static_cast<std::size_t>(s) * tiles_per_stripe + b;
       tile_cell_[t] = static_cast<std::uint32_t>(s * per + b * tile);
       tile_start_[t] = start[tile_cell_[t]];
     }
   tile_cell_.back() = static_cast<std::uint32_t>(ns * per);
   tile_start_.back() = start[tile_cell_.back()];
   for (int s = 0; s < ns; ++s)
-    for (int b = 0; b < per_stripe; ++b) {
-      const std::size_t t = static_cast<std::size_t>(s) * per_stripe + b;
+    for (int b = 0; b < tiles_per_stripe; ++b) {
+      const std::size_t t = static_cast<std::size_t>(s) * tiles_per_stripe + b;
       if (tile_start_[t] < tile_start_[t + 1]) colour_tiles_[static_cast<std::size_t>(2 * (s % 2) + b % 2)].push_back(static_cast<std::uint32_t>(t));
     }
   // Rounded to float, each coordinate moves by at most 2^-24 of its magnitude: the stored

@@ -6,6 +6,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "core/balanced_loop.hpp"
@@ -58,14 +59,21 @@ class NeighbourList {
   // stripe s or s + 1.
   const std::vector<std::uint32_t>& stripe_starts() const { return stripe_start_; }
   // The pair loop's grains: tile t holds the cells [tile_cells()[t], tile_cells()[t+1]) and the
-  // particles [tile_starts()[t], tile_starts()[t+1]): kTileCells cells of one column (a whole
-  // row with periodic x). A tile's list entries lie in its own cells, the cell above it and the
-  // next column's cells from one below it to one above it, so two tiles of one colour (the
-  // parities of their column and of their place in it) never reach one particle: kTileCells >= 2
-  // keeps the tiles two apart in a column disjoint. colour_tiles(c): the tiles of colour c
-  // (0..3) that hold particles, in order. With tiles instead of whole columns, a water column a
-  // few dozen cells wide still gives the threads a few hundred grains per colour to share.
+  // particles [tile_starts()[t], tile_starts()[t+1]): set_tile_cells() cells of one column (a
+  // whole row with periodic x). A tile's list entries lie in its own cells, the cell above it and
+  // the next column's cells from one below it to one above it, so two tiles of one colour (the
+  // parities of their column and of their place in it) never reach one particle: tiles of at
+  // least 2 cells keep the tiles two apart in a column disjoint. colour_tiles(c): the tiles of
+  // colour c (0..3) that hold particles, in order. With tiles of kTileCells instead of whole
+  // columns, a water column a few dozen cells wide still gives the threads a few hundred grains
+  // per colour to share.
   static constexpr int kTileCells = 8;
+  // From the next build: tiles of `cells` cells (at least 2), or whole stripes (0; the default):
+  // colours 1 and 3 are then empty, and the sweep goes even stripes, then odd ones.
+  void set_tile_cells(int cells) {
+    if (cells != 0 && cells < 2) throw std::invalid_argument("NeighbourList::set_tile_cells: a tile needs 2 cells or more");
+    tile_cells_ = cells;
+  }
   const std::vector<std::uint32_t>& tile_cells() const { return tile_cell_; }
   const std::vector<std::uint32_t>& tile_starts() const { return tile_start_; }
   const std::vector<std::uint32_t>& colour_tiles(int c) const { return colour_tiles_[static_cast<std::size_t>(c)]; }
@@ -96,6 +104,7 @@ class NeighbourList {
   std::vector<std::uint32_t> stripe_start_{0, 0};
   std::vector<std::uint32_t> tile_cell_{0, 0}, tile_start_{0, 0};
   std::array<std::vector<std::uint32_t>, 4> colour_tiles_;
+  int tile_cells_ = 0;  // (0: whole stripes)
   // The positions at the build, in single precision (half the memory; valid() allows for the
   // rounding: built_err_ bounds |stored - exact| for every particle).
   std::vector<std::array<float, kDim>> built_at_;

@@ -1,4 +1,5 @@
-// How the pair loop (core/pair_loop.hpp) shares the stripes of one colour among its threads.
+// How the pair loop (core/pair_loop.hpp) shares the stripes of one colour among its threads (its
+// tiles: NeighbourList::tile_starts; a "stripe" here is any range of particles dealt).
 // Each thread has a share: the stripes whose middle particle lies in its part of a
 // schedule(static) loop over the particles, so that it sweeps mostly the particles whose
 // per-particle loops it runs (the passes' begin and end, the inputs, the integration) and their

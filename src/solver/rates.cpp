@@ -328,7 +328,7 @@ struct ForcePass {
     return {i, p.kind[i] == Kind::Fluid, p.phase[i], p.mass[i], p.rho[i], in.inv_rho[i], in.p_rho2[i], in.sound[i], out.press[i], p.vel[i],
             FusedSps ? p.mass[i] / p.rho[i] : 0.0};
   }
-  ForceTotals* thread_totals = nullptr;  // this stripe's thread's slot (bind_thread)
+  ForceTotals* thread_totals = nullptr;  // this tile's thread's slot (bind_thread)
   void bind_thread(int t) { thread_totals = &totals[static_cast<std::size_t>(t)]; }
 
   // Lind et al. (2012) particle shifting: grad C_i = sum_j V_j (1 + 0.2 (W_ij/W(dx))^4) grad_i W_ij;
@@ -397,7 +397,7 @@ struct ForcePass {
     const SymTensor& sps() const { return f.sps_in[j]; }
   };
   // The arrays that the lanes read, as plain pointers: the loop keeps them in a local of its own
-  // (lane_view, once per stripe), which its vector stores cannot alias (a member would be
+  // (lane_view, once per tile), which its vector stores cannot alias (a member would be
   // reloaded after each of them).
   struct LaneView {
     const double *mass, *rho, *inv_rho, *p_rho2, *press, *sound;

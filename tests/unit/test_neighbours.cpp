@@ -172,9 +172,11 @@ void expect_sums(const Sums& one, const Sums& two, const Sums& brute) {
 // the colouring fixes the order of every sum; an interaction with a per-particle context gives
 // the bits of the one without.
 TEST(NeighbourList, SymmetricInteractionEqualsBruteForceAndIgnoresThreads) {
-  for (bool periodic : {false, true}) {
+  for (bool periodic : {false, true})
+  for (int tiles : {0, NeighbourList::kTileCells}) {  // whole stripes, and tiles (NeighbourList::set_tile_cells)
     auto pos = random_set(5);
     NeighbourList list(kBox, 0.05, 0.005, periodic);
+    list.set_tile_cells(tiles);
     sort_and_build(list, pos, true);
     const Sums brute = kernel_sums(list, pos, true);
     const int threads = omp_get_max_threads();
@@ -260,6 +262,7 @@ TEST(NeighbourList, LanesModeEqualsBruteForceAndIgnoresThreads) {
     auto pos = random_set(11);
     NeighbourList list(kBox, 0.05, 0.005, false);
     list.set_ordered_cells(ordered);
+    list.set_tile_cells(ordered ? NeighbourList::kTileCells : 0);  // (as the solver pairs them)
     sort_and_build(list, pos, true);
     // and one with lists for the particles outside the lanes only (a lanes-only pass's walls)
     const NeighbourList part = partial(list, pos, 7, 3);
@@ -383,15 +386,17 @@ TEST(NeighbourList, ValidityAllowsForSinglePrecisionBuildPositions) {
 // colour never reach one particle, through the lists or through the lanes' cells (the rest of a
 // cell, the one above it, three of the next column): so two threads never write to one. A tall
 // box gives several tiles per column, and with all tiles in one colour some particles would be
-// reached twice (the colouring is needed, the check not vacuous).
+// reached twice (the colouring is needed, the check not vacuous). Whole stripes too.
 TEST(NeighbourList, TilesOfOneColourNeverReachOneParticle) {
-  for (bool periodic : {false, true}) {
+  for (bool periodic : {false, true})
+  for (int tile_cells : {NeighbourList::kTileCells, 0}) {
     std::mt19937 rng(13);
     std::uniform_real_distribution<double> ux(0.0, 0.6), uz(0.0, 2.0);
     std::vector<Vec> pos(6000);
     for (auto& p : pos) p = Vec{{ux(rng), uz(rng)}};
     const Box box{Vec{{0.0, 0.0}}, Vec{{0.6, 2.0}}};
     NeighbourList list(box, 0.05, 0.005, periodic);
+    list.set_tile_cells(tile_cells);
     sort_and_build(list, pos, true);
     const NeighbourGrid& grid = list.grid();
     const auto& start = grid.cell_start();
@@ -415,7 +420,8 @@ TEST(NeighbourList, TilesOfOneColourNeverReachOneParticle) {
       EXPECT_EQ(colour_of[t] >= 0, tile[t] < tile[t + 1]) << "tile " << t << ": coloured iff it holds particles";
       coloured += colour_of[t] >= 0;
     }
-    EXPECT_GT(coloured, periodic ? 30u : 40u);
+    // (about 10 columns of 36 cells; with periodic x, 36 rows, whose tiles are whole rows)
+    EXPECT_GT(coloured, periodic ? 30u : tile_cells ? 40u : 9u);
     // the particles tile t writes to
     auto reached = [&](std::size_t t) {
       std::vector<std::uint32_t> r;
@@ -449,7 +455,7 @@ TEST(NeighbourList, TilesOfOneColourNeverReachOneParticle) {
           by_any[j] = t;
         }
     }
-    EXPECT_GT(uncoloured_clashes, 100u) << "periodic " << periodic;
+    EXPECT_GT(uncoloured_clashes, 100u) << "periodic " << periodic << ", tiles of " << tile_cells;
   }
 }
 
