@@ -55,9 +55,9 @@
 namespace sedsph {
 
 struct SerialPolicy {};
+struct OpenMPPolicy {};
 // the symmetric modes' colours of tiles (NeighbourList::colour_tiles)
 inline constexpr int kColours = 4;
-struct OpenMPPolicy {};
 
 // One neighbour j of i: r_ij = r_i - r_j (minimum image), r2 = |r_ij|^2, r = |r_ij|, and, when the
 // loop is given a kernel, F = (dW/dr)/r (grad_i W_ij = F r_ij) and W = W(r); else F = W = 0.
@@ -225,6 +225,7 @@ void for_each_pair_list(Policy, const NeighbourList& list, const std::vector<Vec
       for (std::uint32_t i = 0; i < n; ++i)
         if (ia.wants(i)) acc[i] = ia.begin(i);
       for (int c = 0; c < kColours; ++c) {
+        if (list.colour_tiles(c).empty()) continue;  // (whole stripes: colours 1 and 3; alike for every thread)
         colour[c].sweep(sweep_tile);
 #pragma omp barrier
       }
@@ -428,6 +429,7 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
 #pragma omp for schedule(static)
       for (std::uint32_t i = 0; i < n; ++i) begin_all(i);
       for (int c = 0; c < kColours; ++c) {
+        if (list.colour_tiles(c).empty()) continue;  // (whole stripes: colours 1 and 3; alike for every thread)
         colour[c].sweep(sweep_tile);
 #pragma omp barrier
       }
