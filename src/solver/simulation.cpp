@@ -121,7 +121,8 @@ void Simulation::update_neighbours(bool force) {
     neighbours_.set_ordered_cells(lanes_force_);
     // (tiles of a few cells where the force pass runs in the lanes: their water columns are a few
     // dozen cells wide early on, too few whole columns to share; the list-mode cases sweep whole
-    // columns, 1.047x faster on Spinewine dx = 0.005: docs/PERFORMANCE.md, eighth session)
+    // columns: tiles took 1.047x their time on Spinewine dx = 0.005, docs/PERFORMANCE.md, eighth
+    // session)
     neighbours_.set_tile_cells(lanes_force_ ? NeighbourList::kTileCells : 0);
     neighbours_.sort_and_build(p_.pos, sort, !serial_, &wall_flag_, lanes_only ? &wall_flag_ : nullptr);
     neighbours_stale_ = false;
