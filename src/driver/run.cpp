@@ -304,21 +304,22 @@ double peak_resident_bytes() {
   return ru.ru_maxrss * 1024.0;
 }
 
-std::string performance_report(const Simulation& sim, double wall, const std::string& dir) {
+// steps, wall: this run's (a restart's window); first_step: the step it started from.
+std::string performance_report(const Simulation& sim, long steps, long first_step, double wall, const std::string& dir) {
   const StepTimings& t = sim.timings();
-  const double steps = t.neighbours + t.rates + t.viscous + t.integration;
+  const double timed = t.neighbours + t.rates + t.viscous + t.integration;
   const double n = static_cast<double>(sim.particles().size());
   const double bytes_per_particle = peak_resident_bytes() / n;
   const double pairs_per_eval = t.evaluations ? static_cast<double>(t.pairs) / t.evaluations : 0;
   const double ns_per_pair = t.pairs ? 1e9 * t.rates / static_cast<double>(t.pairs) : 0;
   std::ostringstream js;
   js << std::setprecision(6) << "{\n  \"particles\": " << sim.particles().size() << ",\n  \"steps\": "
-     << sim.step_count() << ",\n  \"threads\": " << omp_get_max_threads() << ",\n  \"wall_s\": " << wall
+     << steps << ",\n  \"first_step\": " << first_step << ",\n  \"threads\": " << omp_get_max_threads() << ",\n  \"wall_s\": " << wall
      << ",\n  \"neighbour_search_s\": " << t.neighbours << ",\n  \"neighbour_list_builds\": " << t.list_builds
      << ",\n  \"rate_evaluation_s\": " << t.rates
      << ",\n  \"implicit_viscosity_s\": " << t.viscous << ",\n  \"implicit_solves\": " << t.viscous_solves
      << ",\n  \"implicit_iterations\": " << t.viscous_iterations << ",\n  \"implicit_unconverged\": " << t.viscous_unconverged
-     << ",\n  \"integration_s\": " << t.integration << ",\n  \"output_and_other_s\": " << wall - steps
+     << ",\n  \"integration_s\": " << t.integration << ",\n  \"output_and_other_s\": " << wall - timed
      << ",\n  \"rate_evaluations\": " << t.evaluations << ",\n  \"pairs_per_evaluation\": " << pairs_per_eval
      << ",\n  \"ns_per_pair\": " << ns_per_pair << ",\n  \"peak_rss_bytes_per_particle\": " << bytes_per_particle
      << "\n}\n";
@@ -332,7 +333,7 @@ std::string performance_report(const Simulation& sim, double wall, const std::st
                                 (t.viscous_unconverged ? ", " + std::to_string(t.viscous_unconverged) + " solves hit the iteration cap" : std::string()) + "), "
                           : std::string())
      << "integration " << t.integration << " s ("
-     << pct(t.integration) << " %), output and other " << wall - steps << " s (" << pct(wall - steps) << " %); "
+     << pct(t.integration) << " %), output and other " << wall - timed << " s (" << pct(wall - timed) << " %); "
      << std::setprecision(0) << pairs_per_eval << " pairs per evaluation, " << std::setprecision(2) << ns_per_pair
      << " ns per pair; peak memory " << std::setprecision(0) << bytes_per_particle << " bytes per particle";
   return os.str();
@@ -405,6 +406,8 @@ int run_case(const Config& cfg, const RunOptions& opt) {
       rs.config_fingerprint = config_fingerprint(cfg);
     }
     Simulation& sim = *simp;
+    const long first_step = sim.step_count();  // (a restart's: the steps before its checkpoint)
+    const double first_time = sim.time();
     {
       std::ostringstream os;
       os << "sedsph " SEDSPH_VERSION " case " << cfg.source_file << ": " << sim.stats().fluid << " fluid + "
@@ -498,13 +501,18 @@ int run_case(const Config& cfg, const RunOptions& opt) {
     }
     if (opt.progress && tty) std::cerr << "\n";
     save_checkpoint();
+    // The speed is this run's own (its steps in its wall time); a restart also names the totals.
+    const long steps = sim.step_count() - first_step;
+    const double run_wall = wall() - wall0;
+    const double ns = 1e9 * run_wall / (static_cast<double>(std::max(steps, 1L)) * sim.particles().size());
     std::ostringstream os;
-    os << "finished: t = " << sim.time() << " s in " << sim.step_count() << " steps, " << std::fixed
-       << std::setprecision(1) << wall() << " s wall, " << std::setprecision(0)
-       << 1e9 * wall() / (static_cast<double>(std::max(sim.step_count(), 1L)) * sim.particles().size())
-       << " ns per particle per step";
+    os << "finished: t = " << sim.time() << " s in " << steps << " steps, " << std::fixed << std::setprecision(1)
+       << run_wall << " s wall, " << std::setprecision(0) << ns << " ns per particle per step";
+    if (restart)
+      os << " (this run, from t = " << std::defaultfloat << first_time << " s; in all " << sim.step_count() << " steps, "
+         << std::fixed << std::setprecision(1) << wall() << " s wall)";
     out->log(os.str());
-    out->log(performance_report(sim, wall() - wall0, dir));
+    out->log(performance_report(sim, steps, first_step, run_wall, dir));
     out->flush_series();
     std::cerr << os.str() << "\n";
   } catch (const IoError& e) {

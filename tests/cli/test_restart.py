@@ -9,6 +9,7 @@ gate, so that every kind of state is exercised). Usage: test_restart.py SEDSPH S
   a second signal exits at once (128 + signal number);
 - a corrupt newest checkpoint is skipped for the older one; a case that changed is refused;
 - a write that fails mid-run (file-size limit) stops the run with exit 4 naming the file."""
+import json
 import os
 import resource
 import signal
@@ -65,6 +66,14 @@ with tempfile.TemporaryDirectory() as tmp:
     c3, o3 = run("--restart", part, end=T)
     check("runs and restart exit 0", c1 == c2 == c3 == 0, o1 + o2 + o3)
     check("restart says where it continued from", "restarted at t = " in o3, o3)
+    # a restart's speed is its own window's: its steps and those before its checkpoint add up to
+    # the whole run's, and its finished line names the totals too
+    pf, pp = (json.load(open(os.path.join(d, "performance.json"))) for d in (full, part))
+    check("restart: performance.json counts the window's steps",
+          pp["first_step"] > 0 and pp["steps"] + pp["first_step"] == pf["steps"] and pf["first_step"] == 0,
+          f"{pp['first_step']} + {pp['steps']} vs {pf['steps']}")
+    check("restart: finished line gives this run's steps and the totals",
+          f"in {pp['steps']} steps" in o3 and f"in all {pf['steps']} steps" in o3, o3)
     same_series_and_frames(full, part, "1 thread")
     identical = all(open(os.path.join(full, f), "rb").read() == open(os.path.join(part, f), "rb").read()
                     for _, f in frames(full))
