@@ -19,6 +19,26 @@ option(SEDSPH_TSAN "Build with ThreadSanitizer" OFF)
 option(SEDSPH_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(SEDSPH_FUZZ "Build the libFuzzer case-parser target (clang only)" OFF)
 
+# The OpenMP runtime. g++'s OpenMP code calls the GNU runtime's entry points (GOMP_*), which LLVM's
+# libomp also provides; where libomp is installed (Debian: libomp-14-dev) the build links it in
+# place of libgomp. On this project's 2-vCPU VM its fork costs 1.4 us against libgomp's 2.9 us and
+# its barrier 0.8-1.0 us against 1.35 us, and the solver runs some twenty forks per step: the
+# small cases gain most (docs/PERFORMANCE.md, ninth session). Results do not depend on the runtime.
+option(SEDSPH_LLVM_OPENMP "With g++, link LLVM's libomp instead of libgomp where it is installed" ON)
+if(SEDSPH_LLVM_OPENMP AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  find_library(SEDSPH_LIBOMP NAMES omp PATHS /usr/lib/llvm-14/lib NO_DEFAULT_PATH)
+  if(SEDSPH_LIBOMP)
+    set(OpenMP_CXX_FLAGS "-fopenmp" CACHE STRING "" FORCE)
+    set(OpenMP_CXX_LIB_NAMES "omp" CACHE STRING "" FORCE)
+    set(OpenMP_omp_LIBRARY "${SEDSPH_LIBOMP}" CACHE FILEPATH "" FORCE)
+    message(STATUS "OpenMP runtime: LLVM libomp (${SEDSPH_LIBOMP})")
+  else()
+    message(STATUS "OpenMP runtime: libgomp (LLVM's libomp not found: install libomp-14-dev for faster forks)")
+  endif()
+elseif(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND OpenMP_CXX_LIB_NAMES STREQUAL "omp")
+  unset(OpenMP_CXX_FLAGS CACHE)  # (switched off in a build directory that had it: detect libgomp again)
+  unset(OpenMP_CXX_LIB_NAMES CACHE)
+endif()
 find_package(OpenMP REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
