@@ -20,11 +20,14 @@ option(SEDSPH_BENCH "Build the Google Benchmark micro-benchmarks" ON)
 option(SEDSPH_FUZZ "Build the libFuzzer case-parser target (clang only)" OFF)
 
 # The OpenMP runtime. g++'s OpenMP code calls the GNU runtime's entry points (GOMP_*), which LLVM's
-# libomp also provides; where libomp is installed (Debian: libomp-14-dev) the build links it in
-# place of libgomp. On this project's 2-vCPU VM its fork costs 1.4 us against libgomp's 2.9 us and
-# its barrier 0.8-1.0 us against 1.35 us, and the solver runs some twenty forks per step: the
-# small cases gain most (docs/PERFORMANCE.md, ninth session). Results do not depend on the runtime.
-option(SEDSPH_LLVM_OPENMP "With g++, link LLVM's libomp instead of libgomp where it is installed" ON)
+# libomp also provides. With SEDSPH_LLVM_OPENMP=ON (and Debian's libomp-14-dev) the build links
+# libomp in place of libgomp: on this project's 2-vCPU VM its fork costs 1.4 us against 2.9 us and
+# its barrier 0.8-1.0 us against 1.35 us, and the solver forks some twenty times per step, so the
+# small cases run 3-14 % faster, with the same results. It is off by default because the process
+# then holds about 1.5 MB more (the library and its start-up allocations): 75 bytes per particle
+# at the DualSPHysics case's 21,001, which takes that case past the 600-byte target
+# (docs/PERFORMANCE.md, ninth session).
+option(SEDSPH_LLVM_OPENMP "With g++, link LLVM's libomp instead of libgomp (faster forks, 1.5 MB more memory)" OFF)
 if(SEDSPH_LLVM_OPENMP AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   find_library(SEDSPH_LIBOMP NAMES omp PATHS /usr/lib/llvm-14/lib NO_DEFAULT_PATH)
   if(SEDSPH_LIBOMP)
@@ -33,7 +36,7 @@ if(SEDSPH_LLVM_OPENMP AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     set(OpenMP_omp_LIBRARY "${SEDSPH_LIBOMP}" CACHE FILEPATH "" FORCE)
     message(STATUS "OpenMP runtime: LLVM libomp (${SEDSPH_LIBOMP})")
   else()
-    message(STATUS "OpenMP runtime: libgomp (LLVM's libomp not found: install libomp-14-dev for faster forks)")
+    message(WARNING "SEDSPH_LLVM_OPENMP: LLVM's libomp not found (Debian: libomp-14-dev); linking libgomp")
   endif()
 elseif(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND OpenMP_CXX_LIB_NAMES STREQUAL "omp")
   unset(OpenMP_CXX_FLAGS CACHE)  # (switched off in a build directory that had it: detect libgomp again)

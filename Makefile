@@ -1,15 +1,14 @@
 # sedsph: the two commands (make run, make test) and the developer targets.
 # Debian 12 packages the project needs; `make deps` installs the missing ones (as root).
-DEB_PACKAGES := cmake g++ make libtomlplusplus-dev libcli11-dev libgtest-dev libbenchmark-dev libomp-14-dev \
+DEB_PACKAGES := cmake g++ make libtomlplusplus-dev libcli11-dev libgtest-dev libbenchmark-dev \
                 python3-numpy python3-matplotlib python3-meshio
 BUILD := build
 JOBS ?= $(shell nproc)
 PY := /usr/bin/python3
 DEFAULT_CASE := cases/granular_collapse.toml
 
-# Extra packages for the fuzzing and ThreadSanitizer targets (clang and its runtimes; LLVM's OpenMP
-# runtime, which they also use, is in DEB_PACKAGES: the Release build links it too).
-SANITIZER_PACKAGES := clang libclang-rt-14-dev
+# Extra packages for the fuzzing and ThreadSanitizer targets (clang, its runtimes, LLVM OpenMP).
+SANITIZER_PACKAGES := clang libclang-rt-14-dev libomp-14-dev
 FUZZ_SECONDS ?= 60
 
 .PHONY: all deps deps-sanitizers build run test bench bench-full check-asan check-tsan fuzz clean
