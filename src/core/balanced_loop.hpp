@@ -42,9 +42,12 @@ class BalancedLoop {
       if (n) body(std::size_t{0}, n);
       return;
     }
-    const std::size_t blocks = (n + kBlock - 1) / kBlock;
+    // blocks of at most kBlock particles, as many for each thread and of equal sizes (the last
+    // one of 2048 would leave one thread 1.18x the other's share on 10,471 particles)
+    const std::size_t t = static_cast<std::size_t>(threads);
+    const std::size_t blocks = t * ((n + t * kBlock - 1) / (t * kBlock));
     start_.resize(blocks + 1);
-    for (std::size_t k = 0; k <= blocks; ++k) start_[k] = static_cast<std::uint32_t>(std::min(n, k * kBlock));
+    for (std::size_t k = 0; k <= blocks; ++k) start_[k] = static_cast<std::uint32_t>(k * n / blocks);
     dealer_.deal(start_, 0, 1, threads);
 #pragma omp parallel num_threads(threads)
     dealer_.sweep([&](int k) { body(std::size_t{start_[k]}, std::size_t{start_[k + 1]}); });

@@ -186,25 +186,19 @@ void NeighbourList::build_lists(const std::vector<Vec>& pos, bool parallel, cons
       built_at_[i][k] = static_cast<float>(pos[i][k]);
       largest = std::max(largest, std::fabs(pos[i][k]));
     }
-  built_err_ = 2.0 * std::sqrt(static_cast<double>(kDim)) * largest * 0x1p-24;
+  const double built_err = 2.0 * std::sqrt(static_cast<double>(kDim)) * largest * 0x1p-24;
+  // displacement from the stored position <= skin/2 - its rounding bound: the exact displacement
+  // is then <= skin/2 (none holds if the rounding takes the whole margin)
+  const double limit = 0.5 * skin_ - built_err;
+  hold_limit2_ = limit > 0 ? limit * limit : -1.0;
 }
 
 bool NeighbourList::valid(const std::vector<Vec>& pos) const {
   if (pos.size() != built_at_.size()) return false;
-  // displacement from the stored position <= skin/2 - its rounding bound: the exact displacement
-  // is then <= skin/2
-  const double limit = 0.5 * skin_ - built_err_;
-  if (!(limit > 0)) return false;
-  const double limit2 = limit * limit;
-  const std::size_t n = pos.size();
   std::atomic<bool> ok{true};
-  check_loop_.ranges(n, [&](std::size_t begin, std::size_t end) {
+  check_loop_.ranges(pos.size(), [&](std::size_t begin, std::size_t end) {
     bool all = true;
-    for (std::size_t i = begin; i < end; ++i) {
-      Vec b;
-      for (int k = 0; k < kDim; ++k) b[k] = built_at_[i][k];
-      all = all && norm2(grid_.separation(pos[i], b)) <= limit2;  // NaN: false
-    }
+    for (std::size_t i = begin; i < end; ++i) all = all && holds(i, pos[i]);
     if (!all) ok.store(false, std::memory_order_relaxed);
   });
   return ok.load();

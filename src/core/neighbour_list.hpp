@@ -33,6 +33,13 @@ class NeighbourList {
   // True while the list is exact for pos: same particles, each within skin/2 of its position
   // at the build (two particles then approach each other by at most the skin).
   bool valid(const std::vector<Vec>& pos) const;
+  // valid() one particle at a time, for a loop that moves the particles and checks each one as
+  // it moves it: the list is valid for pos if size() == pos.size() and holds(i, pos[i]) for all i.
+  bool holds(std::size_t i, const Vec& x) const {
+    Vec b;
+    for (int k = 0; k < kDim; ++k) b[k] = built_at_[i][k];
+    return norm2(grid_.separation(x, b)) <= hold_limit2_;  // NaN: false
+  }
   // sort_order, apply, build in one: apply(order) must permute pos (and whatever goes with it)
   // by the order; the cells binned for the order are then used for the lists (binned once).
   // passive is read after apply.
@@ -105,10 +112,10 @@ class NeighbourList {
   std::vector<std::uint32_t> tile_cell_{0, 0}, tile_start_{0, 0};
   std::array<std::vector<std::uint32_t>, 4> colour_tiles_;
   int tile_cells_ = 0;  // (0: whole stripes)
-  // The positions at the build, in single precision (half the memory; valid() allows for the
-  // rounding: built_err_ bounds |stored - exact| for every particle).
+  // The positions at the build, in single precision (half the memory; holds() allows for the
+  // rounding).
   std::vector<std::array<float, kDim>> built_at_;
-  double built_err_ = 0;
+  double hold_limit2_ = -1;  // holds()'s bound on the squared displacement (-1: none holds)
   // build(): each thread's staging buffer for the lists of one chunk of cells
   std::vector<std::vector<std::uint32_t>> stage_;
   std::vector<std::uint32_t> chunk_start_;  // the chunks' first particles, and the end

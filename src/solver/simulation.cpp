@@ -178,17 +178,61 @@ double Simulation::next_dt(const TimeStepBounds& b, DtLimit& limit) const {
 }
 
 // Prescribed motion: wall particles move with their wall's velocity while it is active.
-void Simulation::move_boundaries(double t_from, double t_to) {
+[[gnu::always_inline]] inline void Simulation::move_boundary(std::size_t i, double t_from, double t_to) {
+  if (p_.kind[i] != Kind::Boundary || p_.motion[i] == 0) return;
+  const WallConfig& w = cfg_.walls[p_.motion[i] - 1];
+  const double a = std::clamp(t_from, w.start_time, w.stop_time);
+  const double b = std::clamp(t_to, w.start_time, w.stop_time);
+  p_.pos[i] = p_.pos0[i] + w.velocity * (b - a);
+  const bool active = t_to >= w.start_time && t_to < w.stop_time;
+  p_.vel[i] = active ? w.velocity : Vec{};
+}
+
+// (the per-particle updates and checks inline: they run in update_and_check's loop)
+// Fluid particles outside the domain box are removed and counted (DualSPHysics's "excluded").
+[[gnu::always_inline]] inline bool Simulation::escapes(std::size_t i) const { return p_.kind[i] == Kind::Fluid && !cfg_.domain.contains(p_.pos[i]); }
+
+[[gnu::always_inline]] inline bool Simulation::finite_state(std::size_t i) const {
+  return std::isfinite(p_.pos[i][0]) && std::isfinite(p_.pos[i][1]) && std::isfinite(p_.vel[i][0]) &&
+         std::isfinite(p_.vel[i][1]) && std::isfinite(p_.rho[i]);
+}
+
+[[gnu::always_inline]] inline bool Simulation::bad_state(std::size_t i) const {
+  return p_.kind[i] == Kind::Fluid &&
+         (!finite_state(i) || std::fabs(p_.rho[i] / eos_[p_.phase[i]].rho0 - 1.0) > cfg_.density_band);
+}
+
+// update(i) for every particle, and in the same pass the checks of the state it leaves: the
+// escapes (removed after the pass), with check_state the state check, and whether the
+// neighbour list still holds; then the list rebuilt if need be. One parallel region instead of
+// one per update and check: on the SPHysics2D case (10,471 particles) a region's fork and join
+// weigh as much as its loop (docs/PERFORMANCE.md, tenth session).
+template <class Update>
+void Simulation::update_and_check(Update&& update, bool check_state) {
   const std::size_t n = p_.size();
-  loop_.each(n, [&](std::size_t i) {
-    if (p_.kind[i] != Kind::Boundary || p_.motion[i] == 0) return;
-    const WallConfig& w = cfg_.walls[p_.motion[i] - 1];
-    const double a = std::clamp(t_from, w.start_time, w.stop_time);
-    const double b = std::clamp(t_to, w.start_time, w.stop_time);
-    p_.pos[i] = p_.pos0[i] + w.velocity * (b - a);
-    const bool active = t_to >= w.start_time && t_to < w.stop_time;
-    p_.vel[i] = active ? w.velocity : Vec{};
+  const bool check_list = !neighbours_stale_ && neighbours_.size() == n;
+  std::atomic<std::size_t> escaping{0}, first_bad{n};
+  std::atomic<bool> list_holds{check_list};
+  loop_.ranges(n, [&](std::size_t b, std::size_t e) {
+    std::size_t esc = 0, bad = n;
+    bool holds = check_list;
+    for (std::size_t i = b; i < e; ++i) {
+      update(i);
+      esc += escapes(i);
+      if (check_state && bad == n && bad_state(i)) bad = i;  // (the first of its range)
+      holds = holds && neighbours_.holds(i, p_.pos[i]);
+    }
+    if (esc) escaping.fetch_add(esc, std::memory_order_relaxed);
+    if (bad < n) atomic_min(first_bad, bad);
+    if (!holds) list_holds.store(false, std::memory_order_relaxed);
   });
+  if (escaping.load()) {
+    remove_flagged_escapes(escaping.load());
+    if (check_state) validate_state();  // (the indices have moved)
+  } else if (first_bad.load() < n) {
+    report_bad_state(first_bad.load());
+  }
+  if (neighbours_stale_ || !list_holds.load()) update_neighbours(true);
 }
 
 double Simulation::step() {
@@ -201,15 +245,13 @@ double Simulation::step() {
   // The rates at t_n were evaluated at the end of the previous step (or in the constructor).
   TimeStepBounds b0 = bounds_;
   const bool implicit = cfg_.viscous_update == ViscousUpdate::Implicit;
-  loop_.each(n, [&](std::size_t i) {
+  const double t0 = time_;
+  auto start = [&](std::size_t i) __attribute__((always_inline)) {
     p.pos0[i] = p.pos[i]; p.vel0[i] = p.vel[i]; p.rho0[i] = p.rho[i];
     keep_lagged(i);  // the lagged SPS stress and rheology: the last evaluation's
     if (p.kind[i] == Kind::Fluid) p.vel[i] = p.vel0[i] + p.acc[i] * (0.5 * dt);
-  });
-  // The half-step velocities get their viscous part too (with the start-of-step viscosities), so
-  // that the half-step shear rates, and the viscosities from them, are those of a viscous flow.
-  if (implicit) implicit_viscosity(0.5 * dt, 0);
-  loop_.each(n, [&](std::size_t i) {
+  };
+  auto predict = [&](std::size_t i) __attribute__((always_inline)) {
     if (p.kind[i] == Kind::Fluid) {
       p.rho[i] = p.rho0[i] + 0.5 * dt * p.drho[i];
       p.pos[i] = p.pos0[i] + (p.vel0[i] + p.correction(i)) * (0.5 * dt);
@@ -217,21 +259,25 @@ double Simulation::step() {
     } else if (dbc) {
       p.rho[i] = std::max(p.rho0[i] + 0.5 * dt * p.drho[i], eos_[p.phase[i]].rho0);
     }
-  });
-  move_boundaries(time_, time_ + 0.5 * dt);
-  remove_escaped();
-  update_neighbours(false);
-  compute_rates(time_ + 0.5 * dt);
+    move_boundary(i, t0, t0 + 0.5 * dt);
+  };
+  if (implicit) {
+    loop_.each(n, start);
+    // The half-step velocities get their viscous part too (with the start-of-step viscosities),
+    // so that the half-step shear rates, and the viscosities from them, are those of a viscous flow.
+    implicit_viscosity(0.5 * dt, 0);
+    update_and_check(predict, false);
+  } else {
+    update_and_check([&](std::size_t i) __attribute__((always_inline)) { start(i); predict(i); }, false);
+  }
+  compute_rates(t0 + 0.5 * dt);
   TimeStepBounds b1 = bounds_;
   const std::size_t n1 = p.size();
-  loop_.each(n1, [&](std::size_t i) {
+  auto kick = [&](std::size_t i) __attribute__((always_inline)) {
     if (p.kind[i] == Kind::Fluid) p.vel[i] = p.vel0[i] + p.acc[i] * dt;
     keep_lagged(i);
-  });
-  // The laminar term taken implicitly over the whole step, at the half-step configuration, with
-  // numerics.implicit_picard re-evaluations of the viscosities from the solved velocities.
-  if (implicit) implicit_viscosity(dt, cfg_.implicit_picard);
-  loop_.each(n1, [&](std::size_t i) {
+  };
+  auto correct = [&](std::size_t i) __attribute__((always_inline)) {
     if (p.kind[i] == Kind::Fluid) {
       p.pos[i] = p.pos0[i] + (p.vel0[i] + p.vel[i]) * (0.5 * dt) + p.correction(i) * dt;
       neighbours_.wrap(p.pos[i]);
@@ -241,13 +287,18 @@ double Simulation::step() {
       const double eps = -p.drho[i] / p.rho[i] * dt;
       p.rho[i] = std::max(p.rho0[i] * (2.0 - eps) / (2.0 + eps), eos_[p.phase[i]].rho0);
     }
-  });
-  move_boundaries(time_, time_ + dt);
-  time_ += dt;
+    move_boundary(i, t0, t0 + dt);
+  };
+  if (implicit) {
+    loop_.each(n1, kick);
+    // The laminar term taken implicitly over the whole step, at the half-step configuration, with
+    // numerics.implicit_picard re-evaluations of the viscosities from the solved velocities.
+    implicit_viscosity(dt, cfg_.implicit_picard);
+  }
+  time_ += dt;  // (before the checks: their diagnostics name the step and time they reject)
   ++steps_;
-  remove_escaped();
-  validate_state();
-  update_neighbours(false);
+  if (implicit) update_and_check(correct, true);
+  else update_and_check([&](std::size_t i) __attribute__((always_inline)) { kick(i); correct(i); }, true);
   compute_rates(time_);
   // SPHysics2D takes the smaller of the bounds found in the evaluations of the step.
   TimeStepBounds bmin{std::min({b0.force, b1.force, bounds_.force}), std::min({b0.courant, b1.courant, bounds_.courant}),
@@ -278,15 +329,17 @@ double Simulation::step() {
 // Fluid particles outside the domain box are removed and counted (DualSPHysics's "excluded").
 void Simulation::remove_escaped() {
   const std::size_t n = p_.size();
-  auto escapes = [&](std::size_t i) { return p_.kind[i] == Kind::Fluid && !cfg_.domain.contains(p_.pos[i]); };
   std::atomic<std::size_t> escaping{0};
   loop_.ranges(n, [&](std::size_t b, std::size_t e) {
     std::size_t c = 0;
     for (std::size_t i = b; i < e; ++i) c += escapes(i);
     if (c) escaping.fetch_add(c, std::memory_order_relaxed);
   });
-  const std::size_t count = escaping.load();
-  if (!count) return;  // the usual case: no allocation in the step
+  if (escaping.load()) remove_flagged_escapes(escaping.load());  // (else no allocation in the step)
+}
+
+void Simulation::remove_flagged_escapes(std::size_t count) {
+  const std::size_t n = p_.size();
   std::vector<std::uint8_t> flag(n, 0);
   for (std::size_t i = 0; i < n; ++i) flag[i] = escapes(i);
   p_.remove_if_flagged(flag);
@@ -302,23 +355,18 @@ void Simulation::remove_escaped() {
 
 void Simulation::validate_state() const {
   const std::size_t n = p_.size();
-  auto finite = [&](std::size_t i) {
-    return std::isfinite(p_.pos[i][0]) && std::isfinite(p_.pos[i][1]) && std::isfinite(p_.vel[i][0]) &&
-           std::isfinite(p_.vel[i][1]) && std::isfinite(p_.rho[i]);
-  };
-  auto bad = [&](std::size_t i) {
-    return p_.kind[i] == Kind::Fluid && (!finite(i) || std::fabs(p_.rho[i] / eos_[p_.phase[i]].rho0 - 1.0) > cfg_.density_band);
-  };
   // the first bad particle in index order, whatever the threads (the diagnostic names it)
   std::atomic<std::size_t> first{n};
   loop_.ranges(n, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i)
-      if (bad(i)) { atomic_min(first, i); return; }  // (the first of its range)
+      if (bad_state(i)) { atomic_min(first, i); return; }  // (the first of its range)
   });
-  if (first.load() == n) return;
-  const std::size_t i = first.load();
+  if (first.load() < n) report_bad_state(first.load());
+}
+
+void Simulation::report_bad_state(std::size_t i) const {
   const double r = p_.rho[i] / eos_[p_.phase[i]].rho0;
-  const bool finite_i = finite(i);
+  const bool finite_i = finite_state(i);
   std::ostringstream os;
   os << (finite_i ? "density out of band" : "non-finite value") << " at step " << steps_ << ", t = " << time_
      << " s: particle " << p_.id[i] << " (phase " << cfg_.phases[p_.phase[i]].name << ") at (" << p_.pos[i][0]

@@ -150,9 +150,19 @@ class Simulation {
 
  private:
   void init(bool fresh);
+  // The state check: the first fluid particle with a non-finite value or a density out of
+  // checks.density_band, reported as a BlowUp.
+  bool finite_state(std::size_t i) const;
+  bool bad_state(std::size_t i) const;
   void validate_state() const;
-  void move_boundaries(double t_from, double t_to);
+  [[noreturn]] void report_bad_state(std::size_t i) const;
+  void move_boundary(std::size_t i, double t_from, double t_to);
+  // Fluid particles outside the domain: removed and counted (checks.max_escape_fraction).
+  bool escapes(std::size_t i) const;
   void remove_escaped();
+  void remove_flagged_escapes(std::size_t count);
+  template <class Update>
+  void update_and_check(Update&& update, bool check_state);
   // Rebuild the neighbour list (with a cell sort) if it is not valid for the positions, or always.
   void update_neighbours(bool force);
   double next_dt(const TimeStepBounds& b, DtLimit& limit) const;

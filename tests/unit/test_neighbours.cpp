@@ -107,8 +107,10 @@ void moved(bool periodic) {
   expect_brute_force_pairs(list, pos, periodic);
   for_each_pair_brute_force(list, pos, Collect{after});
   EXPECT_NE(before, after);  // the motion changed who is a neighbour of whom
+  for (std::size_t i = 0; i < pos.size(); ++i) ASSERT_TRUE(list.holds(i, pos[i])) << "particle " << i;
   pos[17][1] += 0.502 * skin;  // one particle beyond skin/2: no longer valid
   EXPECT_FALSE(list.valid(pos));
+  for (std::size_t i = 0; i < pos.size(); ++i) EXPECT_EQ(list.holds(i, pos[i]), i != 17) << "particle " << i;
   pos.pop_back();  // another set of particles: not valid either
   EXPECT_FALSE(list.valid(pos));
 }

@@ -6,6 +6,7 @@
 #include <numeric>
 #include <random>
 #include <chrono>
+#include <mutex>
 #include <thread>
 
 #include <omp.h>
@@ -136,6 +137,17 @@ TEST(Threads, BalancedLoopVisitsEveryParticleOnce) {
         if (e > b) sedsph::atomic_max(hi, static_cast<double>(e - 1));
       });
       EXPECT_EQ(lo.load(), n > 5 ? std::size_t{5} : n);
+      if (team > 1 && n >= sedsph::kParallelLoopMin) {
+        // the blocks: at most kBlock particles, as many for every thread, equal to a particle (so
+        // that no thread's share is larger than another's by more than a block's rounding)
+        std::vector<std::size_t> sizes;
+        std::mutex m;
+        loop.ranges(n, [&](std::size_t b, std::size_t e) { std::lock_guard<std::mutex> g(m); sizes.push_back(e - b); });
+        const auto [smallest, largest] = std::minmax_element(sizes.begin(), sizes.end());
+        EXPECT_LE(*largest, sedsph::BalancedLoop::kBlock) << "n = " << n;
+        EXPECT_LE(*largest - *smallest, 1u) << "n = " << n << ", team of " << team;
+        EXPECT_EQ(sizes.size() % static_cast<std::size_t>(team), 0u) << "n = " << n << ", team of " << team;
+      }
       EXPECT_EQ(hi.load(), n ? static_cast<double>(n - 1) : -1.0);
     }
   omp_set_num_threads(saved);
