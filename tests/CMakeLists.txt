@@ -32,6 +32,9 @@ add_test(NAME validation_collapse_case COMMAND /usr/bin/python3 ${CMAKE_CURRENT_
 # The Bingham channel at its own 20 across against the exact solution (about 4 min on one thread).
 add_test(NAME validation_bingham_case COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bingham_case.py
          $<TARGET_FILE:sedsph> ${CMAKE_SOURCE_DIR})
+# The same input and thread count give the same outputs, byte for byte (three runs on two threads).
+add_test(NAME repeatable_runs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_repeatable.py
+         $<TARGET_FILE:sedsph> ${CMAKE_SOURCE_DIR})
 add_test(NAME profile_tools COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_profile_tools.py
          ${CMAKE_SOURCE_DIR})
 

@@ -44,15 +44,23 @@ class StripeDealer {
   template <class Sweep>
   void sweep(Sweep&& sweep_stripe) {
     const int me = omp_get_thread_num();
+    // One call of sweep_stripe for both ways of getting a stripe: inlined at two call sites, the
+    // compiler may contract a stripe's arithmetic into FMAs differently in each, and the result
+    // would then depend on which thread swept it (Spinewine's kick differed in the last bits,
+    // docs/PERFORMANCE.md, tenth session).
+    for (int s; (s = next(me)) >= 0;) sweep_stripe(s);
+  }
+
+ private:
+  // The next stripe for thread me: the front of its own share, else the back of another's; -1
+  // when every share is empty.
+  int next(int me) {
     if (me < threads_) {
       std::atomic<std::uint64_t>& own = share_[me].v;
       for (std::uint64_t v = own.load(std::memory_order_relaxed);;) {
         const std::uint32_t front = low(v), back = high(v);
         if (front >= back) break;
-        if (own.compare_exchange_weak(v, pack(front + 1, back), std::memory_order_relaxed)) {
-          sweep_stripe(stripe(front));
-          v = own.load(std::memory_order_relaxed);
-        }
+        if (own.compare_exchange_weak(v, pack(front + 1, back), std::memory_order_relaxed)) return stripe(front);
       }
     }
     for (int k = 1; k <= threads_; ++k) {  // the others' shares, from their back
@@ -62,15 +70,11 @@ class StripeDealer {
       for (std::uint64_t v = theirs.load(std::memory_order_relaxed);;) {
         const std::uint32_t front = low(v), back = high(v);
         if (front >= back) break;
-        if (theirs.compare_exchange_weak(v, pack(front, back - 1), std::memory_order_relaxed)) {
-          sweep_stripe(stripe(back - 1));
-          v = theirs.load(std::memory_order_relaxed);
-        }
+        if (theirs.compare_exchange_weak(v, pack(front, back - 1), std::memory_order_relaxed)) return stripe(back - 1);
       }
     }
+    return -1;
   }
-
- private:
   // the shares of the stripes stripe(0 .. count)
   void deal_count(const std::vector<std::uint32_t>& stripe_start, std::uint32_t count, int threads) {
     if (threads > capacity_) {

@@ -761,6 +761,36 @@ struct ForcePass {
 
 }  // namespace
 
+// Particles pass 1 skipped: Newtonian values (boundaries always, so that no stale value from
+// before a re-sort is written out or read back after a restart). With the lagged rheology the
+// fluid's viscosity and yield stress from the lagged shear rate and the current pressure (the
+// force pass then writes the shear rate, C and the SPS stress that the next evaluation lags).
+[[gnu::always_inline]] inline void Simulation::rheology_outside_pass1(std::size_t i) {
+  Particles& p = p_;
+  if (need_gradient_ && p.kind[i] == Kind::Fluid) return;
+  if (lagged_rheology_ && p.kind[i] == Kind::Fluid) {
+    const PhaseData& ph = phases_[p.phase[i]];
+    p.tau_y[i] = ph.sediment ? yield_stress(ph, p, i) : 0.0;
+    p.eta[i] = ph.sediment ? rheology::hbp_viscosity(p.shear_lagged[i], p.tau_y[i], ph.hbp) : ph.nu * p.rho[i];
+    return;
+  }
+  p.eta[i] = p.kind[i] == Kind::Fluid ? cfg_.phases[p.phase[i]].nu * p.rho[i] : 0.0;
+  if (p.rheology_fields) { p.conc[i] = 0; p.shear_rate[i] = 0; p.tau_y[i] = 0; p.sps[i] = {}; }
+}
+
+// Particle i's pressure from the EOS, and its per-particle inputs of the force pass.
+[[gnu::always_inline]] inline void Simulation::pressure_and_inputs(std::size_t i) {
+  Particles& p = p_;
+  const bool active = p.kind[i] == Kind::Fluid || cfg_.boundary == BoundaryMethod::Dynamic;
+  p.press[i] = active ? eos_[p.phase[i]].pressure(p.rho[i], p.background_pressure(i)) : 0.0;
+  if (p.kind[i] == Kind::Boundary && cfg_.boundary == BoundaryMethod::Dynamic)
+    p.press[i] = std::max(p.press[i], 0.0);  // DBC walls push, never pull
+  const double inv_rho = 1.0 / p.rho[i];
+  pair_in_.inv_rho[i] = inv_rho;
+  pair_in_.p_rho2[i] = p.press[i] * inv_rho * inv_rho;
+  pair_in_.sound[i] = eos_[p.phase[i]].sound_speed(p.rho[i]);
+}
+
 // Pass 1: shear rates, viscosities, yield stresses, SPS stresses and concentrations from the
 // current velocities and pressures.
 void Simulation::update_rheology(std::uint32_t* neighbours) {
@@ -781,21 +811,7 @@ void Simulation::update_rheology(std::uint32_t* neighbours) {
       else run(std::false_type{});
     });
   }
-  // Particles pass 1 skipped: Newtonian values (boundaries always, so that no stale value from
-  // before a re-sort is written out or read back after a restart). With the lagged rheology the
-  // fluid's viscosity and yield stress from the lagged shear rate and the current pressure (the
-  // force pass then writes the shear rate, C and the SPS stress that the next evaluation lags).
-  loop_.each(n, [&](std::size_t i) {
-    if (need_gradient_ && p.kind[i] == Kind::Fluid) return;
-    if (lagged_rheology_ && p.kind[i] == Kind::Fluid) {
-      const PhaseData& ph = phases_[p.phase[i]];
-      p.tau_y[i] = ph.sediment ? yield_stress(ph, p, i) : 0.0;
-      p.eta[i] = ph.sediment ? rheology::hbp_viscosity(p.shear_lagged[i], p.tau_y[i], ph.hbp) : ph.nu * p.rho[i];
-      return;
-    }
-    p.eta[i] = p.kind[i] == Kind::Fluid ? cfg_.phases[p.phase[i]].nu * p.rho[i] : 0.0;
-    if (p.rheology_fields) { p.conc[i] = 0; p.shear_rate[i] = 0; p.tau_y[i] = 0; p.sps[i] = {}; }
-  });
+  loop_.each(n, [&](std::size_t i) { rheology_outside_pass1(i); });
 }
 
 void Simulation::compute_rates(double /*t*/) {
@@ -804,16 +820,30 @@ void Simulation::compute_rates(double /*t*/) {
   const std::size_t n = p.size();
   // pressure from the EOS, and the per-particle inputs of the force pass
   pair_in_.resize(n);
-  loop_.each(n, [&](std::size_t i) {
-    const bool active = p.kind[i] == Kind::Fluid || cfg_.boundary == BoundaryMethod::Dynamic;
-    p.press[i] = active ? eos_[p.phase[i]].pressure(p.rho[i], p.background_pressure(i)) : 0.0;
-    if (p.kind[i] == Kind::Boundary && cfg_.boundary == BoundaryMethod::Dynamic)
-      p.press[i] = std::max(p.press[i], 0.0);  // DBC walls push, never pull
-    const double inv_rho = 1.0 / p.rho[i];
-    pair_in_.inv_rho[i] = inv_rho;
-    pair_in_.p_rho2[i] = p.press[i] * inv_rho * inv_rho;
-    pair_in_.sound[i] = eos_[p.phase[i]].sound_speed(p.rho[i]);
-  });
+  // (the lanes read the SPS stress by component)
+  const bool sps_components = lanes_ && lanes_force_ && cfg_.sps;
+  const std::vector<SymTensor>& sps_in = lagged_sps_ ? p.sps_lagged : p.sps;
+  if (sps_components) {
+    pair_in_.sps_xx.resize(n);
+    pair_in_.sps_xz.resize(n);
+    pair_in_.sps_zz.resize(n);
+  }
+  auto copy_sps = [&](std::size_t i) {
+    pair_in_.sps_xx[i] = sps_in[i].xx;
+    pair_in_.sps_xz[i] = sps_in[i].xz;
+    pair_in_.sps_zz[i] = sps_in[i].zz;
+  };
+  if (!need_gradient_) {
+    // Without pass 1 the per-particle inputs are one loop (one parallel region instead of three:
+    // docs/PERFORMANCE.md, tenth session).
+    loop_.each(n, [&](std::size_t i) {
+      pressure_and_inputs(i);
+      rheology_outside_pass1(i);
+      if (sps_components) copy_sps(i);
+    });
+  } else {
+    loop_.each(n, [&](std::size_t i) { pressure_and_inputs(i); });
+  }
   force_totals_.assign(static_cast<std::size_t>(std::max(1, omp_get_max_threads())), ForceTotals{});
   const bool implicit = cfg_.viscous_update == ViscousUpdate::Implicit;
   // the implicit rows sized by the gradient pass's neighbour counts (else at each list build)
@@ -823,7 +853,10 @@ void Simulation::compute_rates(double /*t*/) {
     eta_yield_.assign(n, 0.0);
     yield_L_.assign(n, SymTensor{1.0, 0.0, 1.0});
   }
-  update_rheology(count_here ? neighbour_count_.data() : nullptr);
+  if (need_gradient_) {
+    update_rheology(count_here ? neighbour_count_.data() : nullptr);
+    if (sps_components) loop_.each(n, copy_sps);
+  }
   const double h = cfg_.h(), eta2 = 0.01 * h * h;
   with_kernel(cfg_.kernel, h, [&](const auto& kernel) {
     if (implicit) {  // rows of the implicit viscous system
@@ -839,18 +872,7 @@ void Simulation::compute_rates(double /*t*/) {
       else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, w);
     }
     const VelocityGradient vg = velocity_gradient(cfg_, p, phases_);
-    const std::vector<SymTensor>& sps_in = lagged_sps_ ? p.sps_lagged : p.sps;
     const double* conc_in = p.rheology_fields ? (lagged_rheology_ ? p.conc_lagged : p.conc).data() : nullptr;
-    if (lanes_ && lanes_force_ && cfg_.sps) {  // the lanes read the stress by component
-      pair_in_.sps_xx.resize(n);
-      pair_in_.sps_xz.resize(n);
-      pair_in_.sps_zz.resize(n);
-      loop_.each(n, [&](std::size_t i) {
-        pair_in_.sps_xx[i] = sps_in[i].xx;
-        pair_in_.sps_xz[i] = sps_in[i].xz;
-        pair_in_.sps_zz[i] = sps_in[i].zz;
-      });
-    }
     auto force_pass_with = [&](auto mix, auto fused, auto extras, auto xsph) {
       ForcePass<decltype(mix)::value, decltype(fused)::value, decltype(extras)::value, decltype(xsph)::value> f{p, phases_, cfg_, wall_, eos_, pair_in_, p, force_totals_, h, eta2,
                                           cfg_.diffusion_delta * h * c0_, cfg_.boundary == BoundaryMethod::Dynamic,

@@ -170,6 +170,10 @@ class Simulation {
   // With neighbours set, also counts each particle's neighbours into it.
   // With lagged_rheology_, the viscosity and yield stress from the lagged shear rates instead.
   void update_rheology(std::uint32_t* neighbours = nullptr);
+  // update_rheology's values for particle i where pass 1 does not set them.
+  void rheology_outside_pass1(std::size_t i);
+  // Particle i's pressure (EOS) and its inputs of the force pass (pair_in_).
+  void pressure_and_inputs(std::size_t i);
   void solve_viscous(double dt, const std::vector<PhaseData>& phases);
 
   Config cfg_;
