@@ -42,8 +42,8 @@ class BalancedLoop {
       if (n) body(std::size_t{0}, n);
       return;
     }
-    // blocks of at most kBlock particles, as many for each thread and of equal sizes (the last
-    // one of 2048 would leave one thread 1.18x the other's share on 10,471 particles)
+    // blocks of at most kBlock particles, as many for each thread and of equal sizes (blocks of
+    // 2048 and a partial last one gave one thread 6,144 of 10,471 particles, the other 4,327)
     const std::size_t t = static_cast<std::size_t>(threads);
     const std::size_t blocks = t * ((n + t * kBlock - 1) / (t * kBlock));
     start_.resize(blocks + 1);
