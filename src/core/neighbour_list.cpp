@@ -195,13 +195,9 @@ void NeighbourList::build_lists(const std::vector<Vec>& pos, bool parallel, cons
 
 bool NeighbourList::valid(const std::vector<Vec>& pos) const {
   if (pos.size() != built_at_.size()) return false;
-  std::atomic<bool> ok{true};
-  check_loop_.ranges(pos.size(), [&](std::size_t begin, std::size_t end) {
-    bool all = true;
-    for (std::size_t i = begin; i < end; ++i) all = all && holds(i, pos[i]);
-    if (!all) ok.store(false, std::memory_order_relaxed);
-  });
-  return ok.load();
+  for (std::size_t i = 0; i < pos.size(); ++i)
+    if (!holds(i, pos[i])) return false;
+  return true;
 }
 
 }  // namespace sedsph

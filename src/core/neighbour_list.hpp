@@ -9,7 +9,6 @@
 #include <stdexcept>
 #include <vector>
 
-#include "core/balanced_loop.hpp"
 #include "core/neighbour_grid.hpp"
 #include "core/stripe_dealer.hpp"
 
@@ -31,7 +30,8 @@ class NeighbourList {
   void build(const std::vector<Vec>& pos, bool parallel, const std::vector<std::uint8_t>* passive = nullptr,
              const std::vector<std::uint8_t>* listed = nullptr);
   // True while the list is exact for pos: same particles, each within skin/2 of its position
-  // at the build (two particles then approach each other by at most the skin).
+  // at the build (two particles then approach each other by at most the skin). (Serial: the
+  // steps check holds() in their own pass, Simulation::update_and_check.)
   bool valid(const std::vector<Vec>& pos) const;
   // valid() one particle at a time, for a loop that moves the particles and checks each one as
   // it moves it: the list is valid for pos if size() == pos.size() and holds(i, pos[i]) for all i.
@@ -120,7 +120,6 @@ class NeighbourList {
   std::vector<std::vector<std::uint32_t>> stage_;
   std::vector<std::uint32_t> chunk_start_;  // the chunks' first particles, and the end
   StripeDealer dealer_;
-  mutable BalancedLoop check_loop_;  // valid()'s sharing (a const check)
 };
 
 }  // namespace sedsph

@@ -88,8 +88,9 @@ void Simulation::init(bool fresh) {
   p_.keep_wall_geometry(cfg_.boundary != BoundaryMethod::Dynamic || cfg_.shifting > 0);
   if (fresh)
     for (std::size_t i = 0; i < p_.size(); ++i) initial_fluid_ += p_.is_fluid(i);
-  remove_escaped();
-  update_neighbours(true);
+  // (no update: the escapes removed, and the list built from scratch)
+  neighbours_stale_ = true;
+  update_and_check([](std::size_t) {}, false);
   compute_rates(time_);
   if (fresh && lagged_rheology_) {
     // the first evaluation's lagged rheology: that of the start state itself
@@ -102,33 +103,31 @@ void Simulation::init(bool fresh) {
 
 void Simulation::set_lanes(bool on) {
   lanes_ = on;
-  update_neighbours(true);  // (without the lanes every particle needs its list)
+  rebuild_neighbours();  // (without the lanes every particle needs its list)
 }
 
-void Simulation::update_neighbours(bool force) {
+void Simulation::rebuild_neighbours() {
   const auto t0 = std::chrono::steady_clock::now();
-  if (force || neighbours_stale_ || !neighbours_.valid(p_.pos)) {
-    auto sort = [&](const std::vector<std::uint32_t>& order) {
-      p_.permute(order);  // neighbours close in memory
-      wall_flag_.resize(p_.size());
-      for (std::size_t i = 0; i < p_.size(); ++i) wall_flag_[i] = p_.kind[i] == Kind::Boundary;
-    };
-    // (the walls are both the passive particles and, when every pass runs in the lanes, the
-    // listed ones)
-    const bool lanes_only = lanes_ && lanes_force_ && !need_gradient_;
-    // (cells ordered in z where the force pass can run in the lanes, which trim their ranges by
-    // it; the list-mode cases keep the stable order, and their sums their order)
-    neighbours_.set_ordered_cells(lanes_force_);
-    // (tiles of a few cells where the force pass runs in the lanes: their water columns are a few
-    // dozen cells wide early on, too few whole columns to share; the list-mode cases sweep whole
-    // columns: tiles took 1.047x their time on Spinewine dx = 0.005, docs/PERFORMANCE.md, eighth
-    // session)
-    neighbours_.set_tile_cells(lanes_force_ ? NeighbourList::kTileCells : 0);
-    neighbours_.sort_and_build(p_.pos, sort, !serial_, &wall_flag_, lanes_only ? &wall_flag_ : nullptr);
-    neighbours_stale_ = false;
-    ++timings_.list_builds;
-    if (cfg_.viscous_update == ViscousUpdate::Implicit && !need_gradient_) size_rows_from_list();
-  }
+  auto sort = [&](const std::vector<std::uint32_t>& order) {
+    p_.permute(order);  // neighbours close in memory
+    wall_flag_.resize(p_.size());
+    for (std::size_t i = 0; i < p_.size(); ++i) wall_flag_[i] = p_.kind[i] == Kind::Boundary;
+  };
+  // (the walls are both the passive particles and, when every pass runs in the lanes, the
+  // listed ones)
+  const bool lanes_only = lanes_ && lanes_force_ && !need_gradient_;
+  // (cells ordered in z where the force pass can run in the lanes, which trim their ranges by
+  // it; the list-mode cases keep the stable order, and their sums their order)
+  neighbours_.set_ordered_cells(lanes_force_);
+  // (tiles of a few cells where the force pass runs in the lanes: their water columns are a few
+  // dozen cells wide early on, too few whole columns to share; the list-mode cases sweep whole
+  // columns: tiles took 1.047x their time on Spinewine dx = 0.005, docs/PERFORMANCE.md, eighth
+  // session)
+  neighbours_.set_tile_cells(lanes_force_ ? NeighbourList::kTileCells : 0);
+  neighbours_.sort_and_build(p_.pos, sort, !serial_, &wall_flag_, lanes_only ? &wall_flag_ : nullptr);
+  neighbours_stale_ = false;
+  ++timings_.list_builds;
+  if (cfg_.viscous_update == ViscousUpdate::Implicit && !need_gradient_) size_rows_from_list();
   timings_.neighbours += seconds_since(t0);
 }
 
@@ -164,7 +163,7 @@ void Simulation::size_rows() {
 }
 
 void Simulation::prepare_checkpoint() {
-  update_neighbours(true);
+  rebuild_neighbours();
   compute_rates(time_);
 }
 
@@ -232,14 +231,13 @@ void Simulation::update_and_check(Update&& update, bool check_state) {
   } else if (first_bad.load() < n) {
     report_bad_state(first_bad.load());
   }
-  if (neighbours_stale_ || !list_holds.load()) update_neighbours(true);
+  if (neighbours_stale_ || !list_holds.load()) rebuild_neighbours();
 }
 
 double Simulation::step() {
   const auto t_step = std::chrono::steady_clock::now();
   const double before = timings_.neighbours + timings_.rates + timings_.viscous;
   Particles& p = p_;
-  const std::size_t n = p.size();
   const double dt = dt_;
   const bool dbc = cfg_.boundary == BoundaryMethod::Dynamic;
   // The rates at t_n were evaluated at the end of the previous step (or in the constructor).
@@ -261,18 +259,22 @@ double Simulation::step() {
     }
     move_boundary(i, t0, t0 + 0.5 * dt);
   };
-  if (implicit) {
-    loop_.each(n, start);
-    // The half-step velocities get their viscous part too (with the start-of-step viscosities),
-    // so that the half-step shear rates, and the viscosities from them, are those of a viscous flow.
-    implicit_viscosity(0.5 * dt, 0);
-    update_and_check(predict, false);
-  } else {
-    update_and_check([&](std::size_t i) __attribute__((always_inline)) { start(i); predict(i); }, false);
-  }
+  // first(i) for every particle, then then(i) with the checks (update_and_check); the implicit
+  // update's solve runs between the two, else they are one pass
+  auto stages = [&](auto&& first, auto&& then, auto&& solve, bool check_state) {
+    if (implicit) {
+      loop_.each(p.size(), first);
+      solve();
+      update_and_check(then, check_state);
+    } else {
+      update_and_check([&](std::size_t i) __attribute__((always_inline)) { first(i); then(i); }, check_state);
+    }
+  };
+  // The half-step velocities get their viscous part too (with the start-of-step viscosities), so
+  // that the half-step shear rates, and the viscosities from them, are those of a viscous flow.
+  stages(start, predict, [&] { implicit_viscosity(0.5 * dt, 0); }, false);
   compute_rates(t0 + 0.5 * dt);
   TimeStepBounds b1 = bounds_;
-  const std::size_t n1 = p.size();
   auto kick = [&](std::size_t i) __attribute__((always_inline)) {
     if (p.kind[i] == Kind::Fluid) p.vel[i] = p.vel0[i] + p.acc[i] * dt;
     keep_lagged(i);
@@ -289,16 +291,11 @@ double Simulation::step() {
     }
     move_boundary(i, t0, t0 + dt);
   };
-  if (implicit) {
-    loop_.each(n1, kick);
-    // The laminar term taken implicitly over the whole step, at the half-step configuration, with
-    // numerics.implicit_picard re-evaluations of the viscosities from the solved velocities.
-    implicit_viscosity(dt, cfg_.implicit_picard);
-  }
   time_ += dt;  // (before the checks: their diagnostics name the step and time they reject)
   ++steps_;
-  if (implicit) update_and_check(correct, true);
-  else update_and_check([&](std::size_t i) __attribute__((always_inline)) { kick(i); correct(i); }, true);
+  // The laminar term taken implicitly over the whole step, at the half-step configuration, with
+  // numerics.implicit_picard re-evaluations of the viscosities from the solved velocities.
+  stages(kick, correct, [&] { implicit_viscosity(dt, cfg_.implicit_picard); }, true);
   compute_rates(time_);
   // SPHysics2D takes the smaller of the bounds found in the evaluations of the step.
   TimeStepBounds bmin{std::min({b0.force, b1.force, bounds_.force}), std::min({b0.courant, b1.courant, bounds_.courant}),
@@ -327,17 +324,6 @@ double Simulation::step() {
 }
 
 // Fluid particles outside the domain box are removed and counted (DualSPHysics's "excluded").
-void Simulation::remove_escaped() {
-  const std::size_t n = p_.size();
-  std::atomic<std::size_t> escaping{0};
-  loop_.ranges(n, [&](std::size_t b, std::size_t e) {
-    std::size_t c = 0;
-    for (std::size_t i = b; i < e; ++i) c += escapes(i);
-    if (c) escaping.fetch_add(c, std::memory_order_relaxed);
-  });
-  if (escaping.load()) remove_flagged_escapes(escaping.load());  // (else no allocation in the step)
-}
-
 void Simulation::remove_flagged_escapes(std::size_t count) {
   const std::size_t n = p_.size();
   std::vector<std::uint8_t> flag(n, 0);

@@ -139,7 +139,7 @@ class Simulation {
   void set_lanes(bool on);
   // Sort particles by cell and rebuild the neighbour list now (the steps rebuild it only when it
   // is no longer valid for the positions).
-  void rebuild_neighbours() { update_neighbours(true); }
+  void rebuild_neighbours();
   // Rebuild the neighbour list and evaluate the rates again: what a run does before it writes a
   // checkpoint, so that a restart (which starts from a fresh list) continues bit for bit.
   void prepare_checkpoint();
@@ -159,12 +159,9 @@ class Simulation {
   void move_boundary(std::size_t i, double t_from, double t_to);
   // Fluid particles outside the domain: removed and counted (checks.max_escape_fraction).
   bool escapes(std::size_t i) const;
-  void remove_escaped();
   void remove_flagged_escapes(std::size_t count);
   template <class Update>
   void update_and_check(Update&& update, bool check_state);
-  // Rebuild the neighbour list (with a cell sort) if it is not valid for the positions, or always.
-  void update_neighbours(bool force);
   double next_dt(const TimeStepBounds& b, DtLimit& limit) const;
   // Pass 1 of compute_rates: shear rate, viscosity, yield stress, SPS stress, concentration.
   // With neighbours set, also counts each particle's neighbours into it.
