@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   run->add_option("--set", overrides, "override a case key, e.g. --set numerics.dx=0.004 (repeatable)");
   run->add_option("--restart", opt.restart_dir, "continue the run in DIR from its newest checkpoint")
       ->option_text("DIR");
-  run->add_flag("--force", opt.force, "overwrite an existing output directory")->excludes("--restart");
+  run->add_flag("--force", opt.force, "replace the run in an existing output directory (only a sedsph run directory; only its outputs)")->excludes("--restart");
   bool quiet = false;
   run->add_flag("--quiet,-q", quiet, "no progress line");
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -20,6 +21,7 @@
 #include "io/atomic_file.hpp"
 #include "io/case_file.hpp"
 #include "io/checkpoint.hpp"
+#include "io/run_directory.hpp"
 #include "io/vtu.hpp"
 #include "solver/simulation.hpp"
 
@@ -36,6 +38,15 @@ std::atomic<int> g_signal{0};
 
 extern "C" void on_signal(int sig) {
   if (g_signal.exchange(sig) != 0) ::_exit(128 + sig);
+}
+
+// Test hook (SEDSPH_TEST_HOLD_AFTER_SIGNAL=1): once the first signal is noticed, say so on stderr
+// and wait, so a test sends the second one while the first is provably being handled.
+void hold_for_second_signal_if_testing() {
+  static const bool hold = std::getenv("SEDSPH_TEST_HOLD_AFTER_SIGNAL") != nullptr;
+  if (!hold) return;
+  std::cerr << "sedsph: holding after the first signal (SEDSPH_TEST_HOLD_AFTER_SIGNAL)" << std::endl;
+  while (true) ::pause();  // the second signal's handler exits the process
 }
 
 class SignalGuard {
@@ -253,22 +264,6 @@ std::string first_difference(const std::string& a, const std::string& b) {
   }
 }
 
-// Prepare the output directory of a new run (refuse a non-empty one without --force).
-int prepare_new_directory(const std::string& dir, bool force) {
-  std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_empty(dir, ec) && !force) {
-    std::cerr << "sedsph: output directory " << dir << " exists and is not empty; use --force to overwrite it "
-              << "or --restart " << dir << " to continue it\n";
-    return kBadInput;
-  }
-  if (force && fs::exists(dir, ec)) {
-    for (const char* sub : {"frames", "profiles", "checkpoints"}) fs::remove_all(fs::path(dir) / sub, ec);
-    for (const char* f : {"frames.pvd", "series.csv", "run.log", "config.toml", "performance.json"})
-      fs::remove(fs::path(dir) / f, ec);
-  }
-  return kOk;
-}
-
 // The newest checkpoint of dir that reads back intact; older ones are tried if it does not.
 bool load_newest_checkpoint(const std::string& dir, Checkpoint& out, std::string& used, std::string& why) {
   for (const auto& f : RunOutput::list_checkpoints(dir)) {
@@ -373,13 +368,19 @@ int run_case(const Config& cfg, const RunOptions& opt) {
                 << " (only run.end_time and run.checkpoint_interval may change on restart): " << diff << "\n";
       return kBadInput;
     }
-  } else if (const int rc = prepare_new_directory(dir, opt.force); rc != kOk) {
-    return rc;
+  }
+  const std::string fingerprint = fingerprint_hash(config_fingerprint(cfg));
+  const DirectoryCheck dircheck =
+      restart ? check_restart_directory(dir, fingerprint) : prepare_run_directory(dir, opt.force);
+  if (!dircheck.error.empty()) {
+    std::cerr << "sedsph: " << dircheck.error << "\n";
+    return kBadInput;
   }
 
   std::unique_ptr<RunOutput> out;
   try {
     make_directories(dir);
+    if (!restart) write_run_marker(dir, {1, cfg.name, cfg.source_file, fingerprint, ""});
     out = std::make_unique<RunOutput>(cfg, dir);
   } catch (const IoError& e) {  // an output directory that cannot be created is bad input
     std::cerr << "sedsph: " << e.what() << " (choose a writable --out directory)\n";
@@ -416,6 +417,12 @@ int run_case(const Config& cfg, const RunOptions& opt) {
       if (restart) os << "; restarted at t = " << sim.time() << " s, step " << sim.step_count() << " from " << ckpt_file;
       out->log(os.str());
       std::cerr << os.str() << "\n";
+    }
+    if (!dircheck.kept.empty()) {  // --force deleted sedsph's outputs only; say what else is there
+      std::string kept = "--force kept what sedsph did not write in " + dir + ":";
+      for (const auto& k : dircheck.kept) kept += " " + k;
+      out->log(kept);
+      std::cerr << "sedsph: " << kept << "\n";
     }
     if (!restart) {
       out->series_row(sim, 0);
@@ -466,6 +473,7 @@ int run_case(const Config& cfg, const RunOptions& opt) {
         while (rs.next_row <= sim.time() + eps_t) rs.next_row += cfg.series_interval;
       }
       const bool interrupted = g_signal.load() != 0;
+      if (interrupted) hold_for_second_signal_if_testing();
       if (sim.time() >= rs.next_frame - eps_t || sim.time() >= cfg.end_time - eps_t || at_rest || interrupted) {
         out->frame(sim);
         std::ostringstream os;

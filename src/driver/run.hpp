@@ -21,7 +21,7 @@ struct RunOptions {
   std::string out_dir;      // default runs/<case name>
   std::string restart_dir;  // continue the run in this directory from its newest checkpoint
   int threads = 0;          // 0 -> OpenMP default
-  bool force = false;       // overwrite an existing output directory
+  bool force = false;       // replace the run in a marked directory (io/run_directory.hpp)
   bool progress = true;     // progress line on stderr
 };
 

@@ -180,20 +180,24 @@ with tempfile.TemporaryDirectory() as tmp:
     t = [float(r.split(",")[0]) for r in rows]
     check("series without duplicates after an interruption", all(x < y for x, y in zip(t, t[1:])))
 
-    # A second signal exits at once (a large case, so that the second arrives within the step
-    # the first one is waiting for: two pending SIGINTs would merge into one).
+    # A second signal exits at once. The test hook holds the run once it has noticed the first
+    # signal and says so on stderr: the second is sent while the first is provably being handled.
     sig2 = os.path.join(tmp, "sig2")
-    big = os.path.join(SRC, "cases", "dambreak_koshizuka.toml")
-    proc = subprocess.Popen([SEDSPH, "run", big, "--set", "numerics.dx=0.0015", "--set", "fluid.0.min=[0.00075,0.00075]",
-                             "--set", "fluid.0.max=[0.14625,0.29175]", "--threads", "1", "-q", "--out", sig2],
-                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
-    while not os.path.exists(os.path.join(sig2, "frames", "frame_00000.vtu")) and proc.poll() is None:
-        time.sleep(0.01)
+    proc = subprocess.Popen([SEDSPH, "run", CASE, *COARSE, "--set", "run.end_time=0.3", "--threads", "1",
+                             "--out", sig2], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                            env={**os.environ, "SEDSPH_TEST_HOLD_AFTER_SIGNAL": "1"})
+    while not os.path.exists(os.path.join(sig2, "frames", "frame_00001.vtu")) and proc.poll() is None:
+        time.sleep(0.01)  # (polls for a file the run writes; no race: the run holds on the signal below)
     proc.send_signal(signal.SIGINT)
-    time.sleep(0.003)
-    proc.send_signal(signal.SIGINT)
+    held = False
+    for line in proc.stderr:
+        if "holding after the first signal" in line:
+            held = True
+            break
+    if held:
+        proc.send_signal(signal.SIGINT)
     proc.communicate(timeout=60)
-    check("second SIGINT exits at once (code 130)", proc.returncode == 130, f"code {proc.returncode}")
+    check("second SIGINT exits at once (code 130)", held and proc.returncode == 130, f"held {held}, code {proc.returncode}")
 
     # A write that fails mid-run (here a file-size limit, as a full disk would) stops the run cleanly.
     lim = os.path.join(tmp, "limited")

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <numeric>
 #include <random>
@@ -17,6 +18,17 @@
 #include "core/threads.hpp"
 
 using namespace sedsph;
+
+namespace {
+// Holds thread 0 in its first item until the other threads have done `others` items: a slow
+// thread made deterministic (a sleep would race the scheduler on a loaded machine). The 10 s cap
+// only ends a wait that a dealer which does not hand work on would make endless; the assertion
+// after the loop then fails.
+void hold_until(const std::atomic<std::size_t>& done, std::size_t others) {
+  const auto cap = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (done.load() < others && std::chrono::steady_clock::now() < cap) std::this_thread::yield();
+}
+}  // namespace
 
 TEST(Threads, CgroupV2QuotaIsQuotaOverPeriod) {
   EXPECT_DOUBLE_EQ(cpu_quota_from_cgroup_v2("200000 100000").value(), 2.0);
@@ -86,13 +98,23 @@ TEST(Threads, StripeDealerSweepsEveryStripeOnce) {
       sedsph::StripeDealer dealer;
       dealer.deal(start, first, 2, 3);
       std::vector<int> swept(start.size() - 1, 0), by(start.size() - 1, -1);
+      std::size_t of_colour = 0;
+      for (std::size_t s = 0; s + 1 < start.size(); ++s) of_colour += static_cast<int>(s) % 2 == first;
+      std::atomic<std::size_t> done{0};
 #pragma omp parallel num_threads(team)
-      dealer.sweep([&](int s) {
-        if (omp_get_thread_num() == 0 && team > 1) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      {
+        bool held = false;
+        dealer.sweep([&](int s) {
+          if (omp_get_thread_num() == 0 && team > 1 && !held) {  // thread 0 stalls in its first stripe
+            held = true;
+            hold_until(done, of_colour - 1);
+          }
 #pragma omp atomic
-        ++swept[s];
-        by[s] = omp_get_thread_num();
-      });
+          ++swept[s];
+          by[s] = omp_get_thread_num();
+          ++done;
+        });
+      }
       int slow = 0;
       for (std::size_t s = 0; s < swept.size(); ++s) {
         EXPECT_EQ(swept[s], static_cast<int>(s) % 2 == first ? 1 : 0) << "stripe " << s << ", team of " << team;
@@ -115,16 +137,19 @@ TEST(Threads, BalancedLoopVisitsEveryParticleOnce) {
       sedsph::BalancedLoop loop;
       std::vector<int> seen(n, 0);
       std::vector<int> by(n, -1);
+      std::atomic<std::size_t> done{0};
       loop.each(n, [&](std::size_t i) {
+        // thread 0 stalls in its first block until the others have done all but a block or two
         if (i == 0 && omp_get_thread_num() == 0 && team > 1 && n >= sedsph::kParallelLoopMin)
-          std::this_thread::sleep_for(std::chrono::milliseconds(30));
+          hold_until(done, n - 2 * sedsph::BalancedLoop::kBlock);
 #pragma omp atomic
         ++seen[i];
         by[i] = omp_get_thread_num();
+        ++done;
       });
       for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(seen[i], 1) << "index " << i << " of " << n << ", team of " << team;
       if (team > 1 && n > 5 * sedsph::BalancedLoop::kBlock) {
-        // thread 0 slept in its first block: the others took the rest of its part (without the
+        // thread 0 stalled in its first block: the others took the rest of its part (without the
         // taking, with 2 threads it would run its whole half)
         const auto slow = static_cast<std::size_t>(std::count(by.begin(), by.end(), 0));
         EXPECT_LT(slow, n / static_cast<std::size_t>(team)) << "n = " << n << ", team of " << team;
