@@ -17,9 +17,14 @@ struct CountPass {
   std::vector<std::uint16_t>& out;
   static constexpr bool kLanes = true;
   template <class S>
-  struct AccT { S n = 0; };
+  struct AccT {
+    S n = 0;
+  };
   using Acc = AccT<double>;
-  struct Side { std::size_t i; bool fluid; };
+  struct Side {
+    std::size_t i;
+    bool fluid;
+  };
   struct Local {};
   using LaneLocal = Local;
   bool lanes() const { return true; }
@@ -28,27 +33,35 @@ struct CountPass {
   Acc begin(std::size_t) const { return {}; }
   Side context(std::size_t i) const { return {i, p.kind[i] == Kind::Fluid}; }
   template <class A, class F>
-  static void for_each_field(A& a, F&& f) { f(a.n); }
-  const std::uint8_t* lane_view() const { return reinterpret_cast<const std::uint8_t*>(p.kind.data()); }
+  static void for_each_field(A& a, F&& f) {
+    f(a.n);
+  }
+  const std::uint8_t* lane_view() const {
+    return reinterpret_cast<const std::uint8_t*>(p.kind.data());
+  }
   void pair_both(const Side& si, const Neighbour& nb, Acc& ai, Local&, Acc& aj) const {
     ai.n += p.kind[nb.j] == Kind::Fluid;
     aj.n += si.fluid;
   }
   void finish(const Side&, const Local&) const {}
   void merge(Local&, const LaneLocal&) const {}
-  LaneMask pair_lanes(const std::uint8_t* kind, const Side& si, LaneNeighbour& nb, AccT<Lanes>& ai, LaneLocal&,
-                      AccT<Lanes>& aj) const {
-    stdx::where(nb.in && lanes_equal(kind, nb.k, nb.count, static_cast<std::uint8_t>(Kind::Fluid)), ai.n) += 1.0;
+  LaneMask pair_lanes(const std::uint8_t* kind, const Side& si, LaneNeighbour& nb, AccT<Lanes>& ai,
+                      LaneLocal&, AccT<Lanes>& aj) const {
+    stdx::where(nb.in && lanes_equal(kind, nb.k, nb.count, static_cast<std::uint8_t>(Kind::Fluid)),
+                ai.n) += 1.0;
     if (si.fluid) stdx::where(nb.in, aj.n) += 1.0;
     return LaneMask(false);
   }
-  void end(std::size_t i, Acc& a) const { out[i] = static_cast<std::uint16_t>(std::min(a.n, 65535.0)); }
+  void end(std::size_t i, Acc& a) const {
+    out[i] = static_cast<std::uint16_t>(std::min(a.n, 65535.0));
+  }
 };
 }  // namespace
 
 std::vector<std::uint16_t> fluid_neighbour_counts(const Simulation& sim) {
   std::vector<std::uint16_t> out(sim.particles().size(), 0);
-  for_each_pair(OpenMPPolicy{}, sim.neighbours(), sim.particles().pos, NoKernel{}, CountPass{sim.particles(), out});
+  for_each_pair(OpenMPPolicy{}, sim.neighbours(), sim.particles().pos, NoKernel{},
+                CountPass{sim.particles(), out});
   return out;
 }
 
@@ -56,7 +69,9 @@ ParticleFilter any_fluid() {
   return [](const Particles& p, std::size_t i) { return p.kind[i] == Kind::Fluid; };
 }
 ParticleFilter phase_is(int phase) {
-  return [phase](const Particles& p, std::size_t i) { return p.kind[i] == Kind::Fluid && p.phase[i] == phase; };
+  return [phase](const Particles& p, std::size_t i) {
+    return p.kind[i] == Kind::Fluid && p.phase[i] == phase;
+  };
 }
 ParticleFilter phase_slower_than(int phase, double speed) {
   return [phase, speed](const Particles& p, std::size_t i) {

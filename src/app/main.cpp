@@ -29,15 +29,24 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run a case");
   run->add_option("case", case_path, "case file (TOML)")->required();
   run->add_option("--out,-o", opt.out_dir, "output directory (default runs/<run.name>)");
-  run->add_option("--threads,-t", opt.threads, "OpenMP threads (default: OMP_NUM_THREADS, else the CPUs the process may use, capped by its cgroup CPU quota)")->check(CLI::Range(1, 1024));
-  run->add_option("--set", overrides, "override a case key, e.g. --set numerics.dx=0.004 (repeatable)");
-  run->add_option("--restart", opt.restart_dir, "continue the run in DIR from its newest checkpoint")
+  run->add_option("--threads,-t", opt.threads,
+                  "OpenMP threads (default: OMP_NUM_THREADS, else the CPUs the process may use, "
+                  "capped by its cgroup CPU quota)")
+      ->check(CLI::Range(1, 1024));
+  run->add_option("--set", overrides,
+                  "override a case key, e.g. --set numerics.dx=0.004 (repeatable)");
+  run->add_option("--restart", opt.restart_dir,
+                  "continue the run in DIR from its newest checkpoint")
       ->option_text("DIR");
-  run->add_flag("--force", opt.force, "replace the run in an existing output directory (only a sedsph run directory; only its outputs)")->excludes("--restart");
+  run->add_flag("--force", opt.force,
+                "replace the run in an existing output directory (only a sedsph run directory; "
+                "only its outputs)")
+      ->excludes("--restart");
   bool quiet = false;
   run->add_flag("--quiet,-q", quiet, "no progress line");
 
-  auto* check = app.add_subcommand("check", "parse and validate a case file, print a summary, write nothing");
+  auto* check =
+      app.add_subcommand("check", "parse and validate a case file, print a summary, write nothing");
   check->add_option("case", case_path, "case file (TOML)")->required();
   check->add_option("--set", overrides, "override a case key (repeatable)");
 
@@ -50,8 +59,9 @@ int main(int argc, char** argv) {
   try {
     const Config cfg = load_checked(case_path, overrides);
     if (*check) {
-      std::cout << case_path << ": ok: " << estimate_particles(cfg) << " particles (estimate), dx = " << cfg.dx
-                << " m, h = " << cfg.h() << " m, c0 = " << resolve_sound_speed(cfg) << " m/s, end time " << cfg.end_time
+      std::cout << case_path << ": ok: " << estimate_particles(cfg)
+                << " particles (estimate), dx = " << cfg.dx << " m, h = " << cfg.h()
+                << " m, c0 = " << resolve_sound_speed(cfg) << " m/s, end time " << cfg.end_time
                 << " s\n";
       return kOk;
     }

@@ -7,13 +7,13 @@
 // equal cores the two schedules cost the same (docs/PERFORMANCE.md, seventh session).
 // Which thread runs a block never changes a result: each block's particles are independent.
 #pragma once
+#include <omp.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
-
-#include <omp.h>
 
 #include "core/stripe_dealer.hpp"
 #include "core/threads.hpp"
@@ -23,11 +23,15 @@ namespace sedsph {
 // a ← max(a, v) and a ← min(a, v), for the loops' reductions (one per range, not per particle)
 template <class T>
 void atomic_max(std::atomic<T>& a, T v) {
-  for (T cur = a.load(std::memory_order_relaxed); v > cur && !a.compare_exchange_weak(cur, v, std::memory_order_relaxed);) {}
+  for (T cur = a.load(std::memory_order_relaxed);
+       v > cur && !a.compare_exchange_weak(cur, v, std::memory_order_relaxed);) {
+  }
 }
 template <class T>
 void atomic_min(std::atomic<T>& a, T v) {
-  for (T cur = a.load(std::memory_order_relaxed); v < cur && !a.compare_exchange_weak(cur, v, std::memory_order_relaxed);) {}
+  for (T cur = a.load(std::memory_order_relaxed);
+       v < cur && !a.compare_exchange_weak(cur, v, std::memory_order_relaxed);) {
+  }
 }
 
 class BalancedLoop {
@@ -47,7 +51,8 @@ class BalancedLoop {
     const std::size_t t = static_cast<std::size_t>(threads);
     const std::size_t blocks = t * ((n + t * kBlock - 1) / (t * kBlock));
     start_.resize(blocks + 1);
-    for (std::size_t k = 0; k <= blocks; ++k) start_[k] = static_cast<std::uint32_t>(k * n / blocks);
+    for (std::size_t k = 0; k <= blocks; ++k)
+      start_[k] = static_cast<std::uint32_t>(k * n / blocks);
     dealer_.deal(start_, 0, 1, threads);
 #pragma omp parallel num_threads(threads)
     dealer_.sweep([&](int k) { body(std::size_t{start_[k]}, std::size_t{start_[k + 1]}); });

@@ -1,5 +1,6 @@
 // Smoothing kernels (MODEL.md §2). Both have support 2h. grad_factor(r) = (dW/dr)/r so that
-// grad_i W_ij = r_ij * grad_factor(|r_ij|). Both take r as double or as SIMD lanes (core/lanes.hpp).
+// grad_i W_ij = r_ij * grad_factor(|r_ij|). Both take r as double or as SIMD lanes
+// (core/lanes.hpp).
 #pragma once
 #include <algorithm>
 #include <numbers>
@@ -15,11 +16,14 @@ enum class KernelType { CubicSpline, WendlandC2 };
 struct CubicSplineKernel {
   double h, inv_h, alpha;
   explicit CubicSplineKernel(double h_)
-      : h(h_), inv_h(1.0 / h_), alpha(kDim == 2 ? 10.0 / (7.0 * std::numbers::pi * h_ * h_)
-                                                 : 1.0 / (std::numbers::pi * h_ * h_ * h_)) {}
+      : h(h_),
+        inv_h(1.0 / h_),
+        alpha(kDim == 2 ? 10.0 / (7.0 * std::numbers::pi * h_ * h_)
+                        : 1.0 / (std::numbers::pi * h_ * h_ * h_)) {}
   double support() const { return 2.0 * h; }
   // Branch-free (a neighbour's q is below 1 for a quarter of the pairs, unpredictably):
-  // W = alpha (t^3/4 - u^3) with t = max(2 - q, 0), u = max(1 - q, 0), which is the two-piece spline.
+  // W = alpha (t^3/4 - u^3) with t = max(2 - q, 0), u = max(1 - q, 0), which is the two-piece
+  // spline.
   template <class S>
   S W(S r) const {
     const S q = r * inv_h;
@@ -41,8 +45,10 @@ struct CubicSplineKernel {
 struct WendlandC2Kernel {
   double h, inv_h, alpha;
   explicit WendlandC2Kernel(double h_)
-      : h(h_), inv_h(1.0 / h_), alpha(kDim == 2 ? 7.0 / (4.0 * std::numbers::pi * h_ * h_)
-                                                 : 21.0 / (16.0 * std::numbers::pi * h_ * h_ * h_)) {}
+      : h(h_),
+        inv_h(1.0 / h_),
+        alpha(kDim == 2 ? 7.0 / (4.0 * std::numbers::pi * h_ * h_)
+                        : 21.0 / (16.0 * std::numbers::pi * h_ * h_ * h_)) {}
   double support() const { return 2.0 * h; }
   // Branch-free (t = max(1 - q/2, 0) is zero beyond the support), so the pair loop vectorises it.
   template <class S>

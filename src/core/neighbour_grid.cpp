@@ -15,7 +15,8 @@ NeighbourGrid::NeighbourGrid(const Box& domain, double support, bool periodic_x)
   cell_size_x_ = lx / nx_;  // >= support
   cell_size_z_ = lz / nz_;
   if (periodic_x_) {
-    if (nx_ < 3) throw std::invalid_argument("periodic x needs a domain at least 3 kernel supports wide");
+    if (nx_ < 3)
+      throw std::invalid_argument("periodic x needs a domain at least 3 kernel supports wide");
     period_ = lx;
     inv_period_ = 1.0 / lx;
   }
@@ -37,14 +38,16 @@ const std::vector<std::uint32_t>& NeighbourGrid::build(const std::vector<Vec>& p
   cell_of_particle_.resize(n);
   // (the cells in parallel; the counting sort's passes over them are cheap next to it, and serial)
 #pragma omp parallel for schedule(static) if (parallel)
-  for (std::size_t i = 0; i < n; ++i) cell_of_particle_[i] = static_cast<std::uint32_t>(cell_of(pos[i]));
+  for (std::size_t i = 0; i < n; ++i)
+    cell_of_particle_[i] = static_cast<std::uint32_t>(cell_of(pos[i]));
   std::fill(cell_start_.begin(), cell_start_.end(), 0u);
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_particle_[i] + 1];
   for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
   // Counting sort, stable: keeps the previous order within a cell.
   order_.resize(n);
   fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) order_[fill_[cell_of_particle_[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < n; ++i)
+    order_[fill_[cell_of_particle_[i]]++] = static_cast<std::uint32_t>(i);
   built_ordered_ = ordered_;
   if (ordered_) {
     // Insertion sort of each cell along the stripe: the previous build left it nearly sorted

@@ -1,12 +1,12 @@
 #include "core/neighbour_list.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-
-#include <omp.h>
 
 #include "core/threads.hpp"
 
@@ -49,21 +49,29 @@ int forward_cells(const NeighbourGrid& grid, int c, int cells[9]) {
 constexpr int kCellsPerChunk = 16;  // the sweep's unit of work
 }  // namespace
 
-void NeighbourList::build(const std::vector<Vec>& pos, bool parallel, const std::vector<std::uint8_t>* passive,
+void NeighbourList::build(const std::vector<Vec>& pos, bool parallel,
+                          const std::vector<std::uint8_t>* passive,
                           const std::vector<std::uint8_t>* listed) {
   const auto& order = grid_.build(pos);
   for (std::size_t k = 0; k < pos.size(); ++k)
-    if (order[k] != k) throw std::logic_error("NeighbourList::build: the positions are not sorted by cell (sort_order)");
+    if (order[k] != k)
+      throw std::logic_error(
+          "NeighbourList::build: the positions are not sorted by cell (sort_order)");
   build_lists(pos, parallel, passive, listed);
 }
 
-void NeighbourList::build_lists(const std::vector<Vec>& pos, bool parallel, const std::vector<std::uint8_t>* passive,
+void NeighbourList::build_lists(const std::vector<Vec>& pos, bool parallel,
+                                const std::vector<std::uint8_t>* passive,
                                 const std::vector<std::uint8_t>* listed) {
   const std::size_t n = pos.size();
-  if (passive && passive->size() != n) throw std::logic_error("NeighbourList::build: passive flags of another size");
-  if (listed && listed->size() != n) throw std::logic_error("NeighbourList::build: listed flags of another size");
-  if (listed) listed_ = *listed;
-  else std::vector<std::uint8_t>().swap(listed_);
+  if (passive && passive->size() != n)
+    throw std::logic_error("NeighbourList::build: passive flags of another size");
+  if (listed && listed->size() != n)
+    throw std::logic_error("NeighbourList::build: listed flags of another size");
+  if (listed)
+    listed_ = *listed;
+  else
+    std::vector<std::uint8_t>().swap(listed_);
   const std::uint8_t* lst = listed ? listed_.data() : nullptr;
   // Half list (j > i) in one sweep over chunks of cells: a thread writes a chunk's lists to its
   // small staging buffer, claims that many entries of the shared array and copies them there.
@@ -114,16 +122,19 @@ void NeighbourList::build_lists(const std::vector<Vec>& pos, bool parallel, cons
               nr = forward_cells(grid_, c, cells);
               for (int r = 0; r < nr; ++r) candidates += start[cells[r] + 1] - start[cells[r]];
             }
-            if (buf.size() < used + candidates) buf.resize(std::max(used + candidates, buf.size() + buf.size() / 4));
+            if (buf.size() < used + candidates)
+              buf.resize(std::max(used + candidates, buf.size() + buf.size() / 4));
             std::uint32_t* out = buf.data() + used;
             std::size_t m = 0;
             const Vec xi = pos[i];
             const bool pi = pas && pas[i];
             for (int r = 0; r < nr; ++r)
-              for (std::uint32_t j = cells[r] == c ? i + 1 : start[cells[r]]; j < start[cells[r] + 1]; ++j) {
+              for (std::uint32_t j = cells[r] == c ? i + 1 : start[cells[r]];
+                   j < start[cells[r] + 1]; ++j) {
                 out[m] = j;
                 const bool near = norm2(grid_.separation(xi, pos[j])) < radius2;
-                m += static_cast<std::size_t>(near & !(pi && pas[j]));  // no pair of two passive particles
+                m += static_cast<std::size_t>(near &
+                                              !(pi && pas[j]));  // no pair of two passive particles
               }
             begin_[i] = static_cast<std::uint32_t>(used);
             used += m;
@@ -137,7 +148,8 @@ void NeighbourList::build_lists(const std::vector<Vec>& pos, bool parallel, cons
         if (used == 0) return;
         const std::size_t base = cursor.fetch_add(used, std::memory_order_relaxed);
         if (base + used > capacity) return;  // counted only: the sweep is repeated
-        std::copy(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(used), index_.begin() + static_cast<std::ptrdiff_t>(base));
+        std::copy(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(used),
+                  index_.begin() + static_cast<std::ptrdiff_t>(base));
         for (std::uint32_t i = start[c_begin]; i < start[c_end]; ++i) {
           begin_[i] += static_cast<std::uint32_t>(base);
           end_[i] += static_cast<std::uint32_t>(base);
@@ -174,13 +186,17 @@ void NeighbourList::build_lists(const std::vector<Vec>& pos, bool parallel, cons
   for (int s = 0; s < ns; ++s)
     for (int b = 0; b < tiles_per_stripe; ++b) {
       const std::size_t t = static_cast<std::size_t>(s) * tiles_per_stripe + b;
-      if (tile_start_[t] < tile_start_[t + 1]) colour_tiles_[static_cast<std::size_t>(2 * (s % 2) + b % 2)].push_back(static_cast<std::uint32_t>(t));
+      if (tile_start_[t] < tile_start_[t + 1])
+        colour_tiles_[static_cast<std::size_t>(2 * (s % 2) + b % 2)].push_back(
+            static_cast<std::uint32_t>(t));
     }
   // Rounded to float, each coordinate moves by at most 2^-24 of its magnitude: the stored
   // position is within sqrt(kDim) 2^-24 max|x| of the exact one (doubled for margin).
   built_at_.resize(n);
   double largest = 0;
-#pragma omp parallel for reduction(max : largest) schedule(static) if (parallel && n >= kParallelLoopMin)
+#pragma omp parallel for reduction(max        \
+                                   : largest) \
+    schedule(static) if (parallel && n >= kParallelLoopMin)
   for (std::size_t i = 0; i < n; ++i)
     for (int k = 0; k < kDim; ++k) {
       built_at_[i][k] = static_cast<float>(pos[i][k]);

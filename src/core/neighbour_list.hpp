@@ -1,8 +1,9 @@
 // Verlet neighbour list, halved: for each particle i, the particles j > i within support + skin
-// of it, found through the cell grid (each unordered pair once). The pair loop filters the list by the support at every evaluation, so
-// the list stays exact while no particle has moved more than skin/2 since it was built: a
-// rebuild (and the cell sort that goes with it) is needed every few steps instead of at every
-// evaluation, and each evaluation tests about a third of the candidates of a 3x3 cell stencil.
+// of it, found through the cell grid (each unordered pair once). The pair loop filters the list by
+// the support at every evaluation, so the list stays exact while no particle has moved more than
+// skin/2 since it was built: a rebuild (and the cell sort that goes with it) is needed every few
+// steps instead of at every evaluation, and each evaluation tests about a third of the candidates
+// of a 3x3 cell stencil.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -22,12 +23,15 @@ class NeighbourList {
   NeighbourList(const Box& domain, double support, double skin, bool periodic_x);
 
   // The permutation that sorts pos by cell (new i <- old perm[i]); apply it, then build().
-  const std::vector<std::uint32_t>& sort_order(const std::vector<Vec>& pos) { return grid_.build(pos); }
+  const std::vector<std::uint32_t>& sort_order(const std::vector<Vec>& pos) {
+    return grid_.build(pos);
+  }
   // Lists for these positions, which must be sorted by cell (sort_order applied). Pairs of two
   // passive particles (walls: no pass needs a wall-wall pair) are left out. With listed, only the
   // particles flagged in it get their lists (the others' are empty, and has_list says so): for
   // passes that sweep the rest in the pair loop's lanes (core/pair_loop.hpp).
-  void build(const std::vector<Vec>& pos, bool parallel, const std::vector<std::uint8_t>* passive = nullptr,
+  void build(const std::vector<Vec>& pos, bool parallel,
+             const std::vector<std::uint8_t>* passive = nullptr,
              const std::vector<std::uint8_t>* listed = nullptr);
   // True while the list is exact for pos: same particles, each within skin/2 of its position
   // at the build (two particles then approach each other by at most the skin). (Serial: the
@@ -45,7 +49,8 @@ class NeighbourList {
   // passive is read after apply.
   template <class Apply>
   void sort_and_build(const std::vector<Vec>& pos, Apply&& apply, bool parallel,
-                      const std::vector<std::uint8_t>* passive = nullptr, const std::vector<std::uint8_t>* listed = nullptr) {
+                      const std::vector<std::uint8_t>* passive = nullptr,
+                      const std::vector<std::uint8_t>* listed = nullptr) {
     apply(grid_.build(pos));
     build_lists(pos, parallel, passive, listed);
   }
@@ -78,12 +83,15 @@ class NeighbourList {
   // From the next build: tiles of `cells` cells (at least 2), or whole stripes (0; the default):
   // colours 1 and 3 are then empty, and the sweep goes even stripes, then odd ones.
   void set_tile_cells(int cells) {
-    if (cells != 0 && cells < 2) throw std::invalid_argument("NeighbourList::set_tile_cells: a tile needs 2 cells or more");
+    if (cells != 0 && cells < 2)
+      throw std::invalid_argument("NeighbourList::set_tile_cells: a tile needs 2 cells or more");
     tile_cells_ = cells;
   }
   const std::vector<std::uint32_t>& tile_cells() const { return tile_cell_; }
   const std::vector<std::uint32_t>& tile_starts() const { return tile_start_; }
-  const std::vector<std::uint32_t>& colour_tiles(int c) const { return colour_tiles_[static_cast<std::size_t>(c)]; }
+  const std::vector<std::uint32_t>& colour_tiles(int c) const {
+    return colour_tiles_[static_cast<std::size_t>(c)];
+  }
   // The cells of the build: the particles are in their order (cell_start ranges). While the list
   // is valid, every pair within the support lies in the 3x3 cells around i's build cell (cells
   // are support + skin wide, and each particle is within skin/2 of its build position).
@@ -100,7 +108,8 @@ class NeighbourList {
 
  private:
   // The lists for positions sorted by the grid's last binning.
-  void build_lists(const std::vector<Vec>& pos, bool parallel, const std::vector<std::uint8_t>* passive,
+  void build_lists(const std::vector<Vec>& pos, bool parallel,
+                   const std::vector<std::uint8_t>* passive,
                    const std::vector<std::uint8_t>* listed);
 
   NeighbourGrid grid_;  // cells at least support + skin wide

@@ -1,13 +1,15 @@
 // The one neighbour-loop primitive (STYLE.md §3). Every interaction is a functor with
 //   bool wants(i); Acc begin(i); void end(i, Acc&) and either
-//   void pair(i, const Neighbour& nb, Acc& acc_i)   one-sided: called for each ordered pair (i, nb.j)
+//   void pair(i, const Neighbour& nb, Acc& acc_i)   one-sided: called for each ordered pair (i,
+//   nb.j)
 //                                                   with ia.wants(i), j != i, |r_ij| < support
 //                                                   (gathered from i's cells: see
 //                                                   for_each_pair_gather); or
 //   void pair_both(i, const Neighbour& nb, Acc& acc_i, Acc& acc_j)
 //                                                   symmetric: called once for each unordered pair
 //                                                   (i, nb.j) within the support (either wanted);
-//                                                   it updates the accumulators of the sides it wants.
+//                                                   it updates the accumulators of the sides it
+//                                                   wants.
 // A symmetric interaction may also define  Side context(i)  (what its pair function reads of i);
 // it is then called once per particle and pair_both gets it in place of i. With a context it may
 // also define a type Local (what i gathers from its own sweep only, kept in registers instead of
@@ -34,19 +36,19 @@
 // which adds the lanes' terms (aj starts at zero: the loop adds it to the j's), takes the lanes
 // it leaves to pair_both out of nb.in and returns them; the loop then calls pair_both for each.
 // The pairs come from a NeighbourList that is valid for the positions (without the pairs of two
-// passive particles, if it was built so: the solver's list has no wall-wall pair). The loop visits each pair
-// once (the list is halved) and keeps every particle's accumulator in an array; tiles of cells
-// of one colour run in parallel (NeighbourList::tile_starts: no two of them reach one particle,
-// so no two threads write to one), one colour after the other, each tile's particles in order:
-// the order of every sum, and the results, do not depend on the threads.
+// passive particles, if it was built so: the solver's list has no wall-wall pair). The loop visits
+// each pair once (the list is halved) and keeps every particle's accumulator in an array; tiles of
+// cells of one colour run in parallel (NeighbourList::tile_starts: no two of them reach one
+// particle, so no two threads write to one), one colour after the other, each tile's particles in
+// order: the order of every sum, and the results, do not depend on the threads.
 #pragma once
+#include <omp.h>
+
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <type_traits>
 #include <vector>
-
-#include <omp.h>
 
 #include "core/lanes.hpp"
 #include "core/neighbour_list.hpp"
@@ -65,7 +67,9 @@ struct Neighbour {
   std::uint32_t j;
   Vec rij;
   double r2, r, F, W;
-  double keep(double x) const { return x; }  // (LaneNeighbour's twin: a single pair is within the support)
+  double keep(double x) const {
+    return x;
+  }  // (LaneNeighbour's twin: a single pair is within the support)
 };
 
 // kLanes neighbours j = k, k + 1, ... of one i (lanes from k + count on, and those of in false,
@@ -77,21 +81,34 @@ struct LaneNeighbour {
   VecT<kDim, Lanes> rij;
   Lanes r2, r, F, W;
   // x in the lanes within the support, 0 in the others
-  [[gnu::always_inline]] Lanes keep(Lanes x) const { stdx::where(!in, x) = 0.0; return x; }
+  [[gnu::always_inline]] Lanes keep(Lanes x) const {
+    stdx::where(!in, x) = 0.0;
+    return x;
+  }
 };
 
 // The same pair seen from j: neighbour i, r_ji = -r_ij.
-inline Neighbour seen_from_j(const Neighbour& nb, std::uint32_t i) { return {i, nb.rij * -1.0, nb.r2, nb.r, nb.F, nb.W}; }
+inline Neighbour seen_from_j(const Neighbour& nb, std::uint32_t i) {
+  return {i, nb.rij * -1.0, nb.r2, nb.r, nb.F, nb.W};
+}
 
 // No kernel: the loop fills only the geometry.
 struct NoKernel {
-  template <class S> S W(S) const { return S(0.0); }
-  template <class S> S grad_factor(S) const { return S(0.0); }
+  template <class S>
+  S W(S) const {
+    return S(0.0);
+  }
+  template <class S>
+  S grad_factor(S) const {
+    return S(0.0);
+  }
 };
 
 namespace detail {
 template <class I, class Acc>
-concept WithContext = requires(const I& ia, Acc& a, const Neighbour& nb) { ia.pair_both(ia.context(0u), nb, a, a); };
+concept WithContext = requires(const I& ia, Acc& a, const Neighbour& nb) {
+  ia.pair_both(ia.context(0u), nb, a, a);
+};
 template <class I, class Acc>
 concept WithLocal = requires(const I& ia, Acc& a, typename I::Local& l, const Neighbour& nb) {
   ia.pair_both(ia.context(0u), nb, a, l, a);
@@ -99,48 +116,58 @@ concept WithLocal = requires(const I& ia, Acc& a, typename I::Local& l, const Ne
 };
 template <class I>
 constexpr bool needs_kernel_value() {
-  if constexpr (requires { I::kNeedsKernelValue; }) return I::kNeedsKernelValue;
-  else return true;
+  if constexpr (requires { I::kNeedsKernelValue; })
+    return I::kNeedsKernelValue;
+  else
+    return true;
 }
 template <class I, class Acc>
-concept Symmetric = WithLocal<I, Acc> || WithContext<I, Acc> || requires(const I& ia, Acc& a, const Neighbour& nb) { ia.pair_both(0u, nb, a, a); };
+concept Symmetric = WithLocal<I, Acc> || WithContext<I, Acc> ||
+    requires(const I& ia, Acc& a, const Neighbour& nb) {
+  ia.pair_both(0u, nb, a, a);
+};
 template <class I>
 constexpr bool has_lanes() {
-  if constexpr (requires { I::kLanes; }) return I::kLanes;
-  else return false;
+  if constexpr (requires { I::kLanes; })
+    return I::kLanes;
+  else
+    return false;
 }
 }  // namespace detail
 
 template <class Policy, class Kernel, class Interaction>
-void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
-                         const Interaction& ia);
+void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Vec>& pos,
+                         const Kernel& kernel, const Interaction& ia);
 template <class Policy, class Kernel, class Interaction>
-void for_each_pair_gather(Policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
-                          const Interaction& ia);
+void for_each_pair_gather(Policy, const NeighbourList& list, const std::vector<Vec>& pos,
+                          const Kernel& kernel, const Interaction& ia);
 
 template <class Policy, class Kernel, class Interaction>
-void for_each_pair_list(Policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
-                        const Interaction& ia);
+void for_each_pair_list(Policy, const NeighbourList& list, const std::vector<Vec>& pos,
+                        const Kernel& kernel, const Interaction& ia);
 
 template <class Policy, class Kernel, class Interaction>
-void for_each_pair(Policy policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
-                   const Interaction& ia) {
-  if (list.size() != pos.size()) throw std::logic_error("for_each_pair: the neighbour list is stale");
+void for_each_pair(Policy policy, const NeighbourList& list, const std::vector<Vec>& pos,
+                   const Kernel& kernel, const Interaction& ia) {
+  if (list.size() != pos.size())
+    throw std::logic_error("for_each_pair: the neighbour list is stale");
   if constexpr (!detail::Symmetric<Interaction, decltype(ia.begin(0))>) {
     for_each_pair_gather(policy, list, pos, kernel, ia);
   } else {
     if constexpr (detail::has_lanes<Interaction>())
-      if (ia.lanes() && !list.grid().periodic_x()) return for_each_pair_lanes(policy, list, pos, kernel, ia);
+      if (ia.lanes() && !list.grid().periodic_x())
+        return for_each_pair_lanes(policy, list, pos, kernel, ia);
     for_each_pair_list(policy, list, pos, kernel, ia);
   }
 }
 
 // The list mode: each particle's halved list (a symmetric interaction).
 template <class Policy, class Kernel, class Interaction>
-void for_each_pair_list(Policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
-                        const Interaction& ia) {
+void for_each_pair_list(Policy, const NeighbourList& list, const std::vector<Vec>& pos,
+                        const Kernel& kernel, const Interaction& ia) {
   if (!list.complete())
-    throw std::logic_error("for_each_pair: a list built for some particles only, and a pass that needs all lists");
+    throw std::logic_error(
+        "for_each_pair: a list built for some particles only, and a pass that needs all lists");
   using Acc = decltype(ia.begin(0));
   // One accumulator array per interaction type, kept between calls (no allocation in the step);
   // so the loop must not run two passes of the same type at once.
@@ -160,7 +187,10 @@ void for_each_pair_list(Policy, const NeighbourList& list, const std::vector<Vec
   auto do_particle = [&](const Interaction& f, std::uint32_t i) __attribute__((always_inline)) {
     thread_local std::vector<Neighbour> nb;
     thread_local std::vector<std::uint32_t> cand;  // the test writes 4 bytes per entry
-    if (nb.size() < longest) { nb.resize(longest); cand.resize(longest); }
+    if (nb.size() < longest) {
+      nb.resize(longest);
+      cand.resize(longest);
+    }
     const Vec xi = pos[i];
     std::size_t k = 0;
     for (std::uint32_t b = first[i], e = last[i]; b < e; ++b) {
@@ -218,14 +248,16 @@ void for_each_pair_list(Policy, const NeighbourList& list, const std::vector<Vec
   };
   if constexpr (std::is_same_v<Policy, OpenMPPolicy>) {
     static StripeDealer colour[kColours];  // (core/stripe_dealer.hpp)
-    for (int c = 0; c < kColours; ++c) colour[c].deal(tile, list.colour_tiles(c), omp_get_max_threads());
+    for (int c = 0; c < kColours; ++c)
+      colour[c].deal(tile, list.colour_tiles(c), omp_get_max_threads());
 #pragma omp parallel
     {
 #pragma omp for schedule(static)
       for (std::uint32_t i = 0; i < n; ++i)
         if (ia.wants(i)) acc[i] = ia.begin(i);
       for (int c = 0; c < kColours; ++c) {
-        if (list.colour_tiles(c).empty()) continue;  // (whole stripes: colours 1 and 3; alike for every thread)
+        if (list.colour_tiles(c).empty())
+          continue;  // (whole stripes: colours 1 and 3; alike for every thread)
         colour[c].sweep(sweep_tile);
 #pragma omp barrier
       }
@@ -248,8 +280,8 @@ void for_each_pair_list(Policy, const NeighbourList& list, const std::vector<Vec
 // sweep. The tiles and their colours are those of the list mode (a cell's forward cells are the
 // list's: the one above it and three of the next column).
 template <class Policy, class Kernel, class Interaction>
-void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
-                         const Interaction& ia) {
+void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Vec>& pos,
+                         const Kernel& kernel, const Interaction& ia) {
   using Acc = decltype(ia.begin(0));
   using LaneAcc = typename Interaction::template AccT<Lanes>;
   using Local = typename Interaction::Local;
@@ -260,20 +292,33 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
   const std::uint32_t* start = grid.cell_start().data();
   // one array per field, kept between calls (as the list mode's accumulators)
   static std::vector<double> store;
-  const int nf = [] { Acc a{}; int c = 0; Interaction::for_each_field(a, [&](double&) { ++c; }); return c; }();
+  const int nf = [] {
+    Acc a{};
+    int c = 0;
+    Interaction::for_each_field(a, [&](double&) { ++c; });
+    return c;
+  }();
   constexpr int kMaxFields = 32;  // (i's sums are gathered through a fixed array of this size)
-  if (nf > kMaxFields) throw std::logic_error("for_each_pair: an accumulator of more than 32 fields in the lanes");
-  if (store.size() < static_cast<std::size_t>(nf) * n) store.resize(static_cast<std::size_t>(nf) * n);
+  if (nf > kMaxFields)
+    throw std::logic_error("for_each_pair: an accumulator of more than 32 fields in the lanes");
+  if (store.size() < static_cast<std::size_t>(nf) * n)
+    store.resize(static_cast<std::size_t>(nf) * n);
   double* const base = store.data();
   auto get = [&](std::uint32_t i) {
     Acc a{};
     const double* f = base + i;
-    Interaction::for_each_field(a, [&](double& x) { x = *f; f += n; });
+    Interaction::for_each_field(a, [&](double& x) {
+      x = *f;
+      f += n;
+    });
     return a;
   };
   auto put = [&](std::uint32_t i, Acc& a) {
     double* f = base + i;
-    Interaction::for_each_field(a, [&](double& x) { *f = x; f += n; });
+    Interaction::for_each_field(a, [&](double& x) {
+      *f = x;
+      f += n;
+    });
   };
   const double support2 = list.support() * list.support();
   const std::uint32_t* first = list.list_begin().data();
@@ -311,8 +356,8 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
   // i's forward cells as two contiguous ranges (cells are numbered along columns): the rest of
   // its cell with the one above, and the three of the next column; view: the interaction's
   // lane_view()
-  auto by_lanes = [&](const Interaction& f, const auto& view, std::uint32_t i, std::uint32_t end0, std::uint32_t begin1,
-                      std::uint32_t end1) __attribute__((always_inline)) {
+  auto by_lanes = [&](const Interaction& f, const auto& view, std::uint32_t i, std::uint32_t end0,
+                      std::uint32_t begin1, std::uint32_t end1) __attribute__((always_inline)) {
     const std::uint32_t rb[2] = {i + 1, begin1}, re[2] = {end0, end1};
     thread_local std::vector<Neighbour> left;  // the lanes left to pair_both
     // What the sweep reads, in locals: the stores to the accumulators cannot alias them, so the
@@ -327,7 +372,8 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
     Local li{};
     LaneLocal ll{};
     LaneAcc ai{};
-    Acc ai_rest = get(i);  // i's own, with what its earlier neighbours added, and the left lanes' terms
+    Acc ai_rest =
+        get(i);  // i's own, with what its earlier neighbours added, and the left lanes' terms
     const VecT<kDim, Lanes> xi{{Lanes(pos[i][0]), Lanes(pos[i][1])}};
     for (int r = 0; r < 2; ++r)
       for (std::uint32_t k = rb[r]; k < re[r]; k += kLanes) {
@@ -342,7 +388,10 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
         LaneAcc aj{};
         const LaneMask rest = f.pair_lanes(view, ci, nb, ai, ll, aj);  // (nb.in: the lanes it did)
         double* field = acc_base;
-        Interaction::for_each_field(aj, [&](Lanes& x) { add_lanes(field, k, nb.in, x); field += stride; });
+        Interaction::for_each_field(aj, [&](Lanes& x) {
+          add_lanes(field, k, nb.in, x);
+          field += stride;
+        });
         if (stdx::any_of(rest)) {  // kept for after the sweep: no call inside it (which would
           alignas(64) double rx[kLanes], rz[kLanes];  // make the compiler keep the lanes in memory)
           nb.rij[0].copy_to(rx, stdx::vector_aligned);
@@ -351,7 +400,8 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
             if (rest[l]) {
               const Vec rij{{rx[l], rz[l]}};
               const double r2 = norm2(rij), r = std::sqrt(r2);
-              left.push_back({static_cast<std::uint32_t>(k + static_cast<std::uint32_t>(l)), rij, r2, r, kernel.grad_factor(r), kernel.W(r)});
+              left.push_back({static_cast<std::uint32_t>(k + static_cast<std::uint32_t>(l)), rij,
+                              r2, r, kernel.grad_factor(r), kernel.W(r)});
             }
         }
       }
@@ -423,13 +473,15 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
   };
   if constexpr (std::is_same_v<Policy, OpenMPPolicy>) {
     static StripeDealer colour[kColours];  // (core/stripe_dealer.hpp)
-    for (int c = 0; c < kColours; ++c) colour[c].deal(list.tile_starts(), list.colour_tiles(c), omp_get_max_threads());
+    for (int c = 0; c < kColours; ++c)
+      colour[c].deal(list.tile_starts(), list.colour_tiles(c), omp_get_max_threads());
 #pragma omp parallel
     {
 #pragma omp for schedule(static)
       for (std::uint32_t i = 0; i < n; ++i) begin_all(i);
       for (int c = 0; c < kColours; ++c) {
-        if (list.colour_tiles(c).empty()) continue;  // (whole stripes: colours 1 and 3; alike for every thread)
+        if (list.colour_tiles(c).empty())
+          continue;  // (whole stripes: colours 1 and 3; alike for every thread)
         colour[c].sweep(sweep_tile);
 #pragma omp barrier
       }
@@ -445,19 +497,22 @@ void for_each_pair_lanes(Policy, const NeighbourList& list, const std::vector<Ve
 }
 
 // One-sided passes: each particle that wants(i) gathers from the 3x3 cells around its cell of
-// the list's build, which hold all its neighbours while the list is valid (core/neighbour_list.hpp).
-// A pass over a few particles (the walls' pressure) then costs their neighbourhoods only, not a
-// sweep of every list; each thread writes only the accumulators of its own particles. The lists
-// are not read, so the pairs of two passive particles are seen too (as by the brute force).
+// the list's build, which hold all its neighbours while the list is valid
+// (core/neighbour_list.hpp). A pass over a few particles (the walls' pressure) then costs their
+// neighbourhoods only, not a sweep of every list; each thread writes only the accumulators of its
+// own particles. The lists are not read, so the pairs of two passive particles are seen too (as by
+// the brute force).
 template <class Policy, class Kernel, class Interaction>
-void for_each_pair_gather(Policy, const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
-                          const Interaction& ia) {
+void for_each_pair_gather(Policy, const NeighbourList& list, const std::vector<Vec>& pos,
+                          const Kernel& kernel, const Interaction& ia) {
   using Acc = decltype(ia.begin(0));
   const NeighbourGrid& grid = list.grid();
   const std::uint32_t* start = grid.cell_start().data();
-  const int nx = grid.cells_x(), nz = grid.cells_z(), ns = grid.stripes(), per = grid.cells_per_stripe();
+  const int nx = grid.cells_x(), nz = grid.cells_z(), ns = grid.stripes(),
+            per = grid.cells_per_stripe();
   const bool periodic = grid.periodic_x();
-  if (periodic && nx < 3) throw std::logic_error("for_each_pair: a periodic grid of fewer than three cells");
+  if (periodic && nx < 3)
+    throw std::logic_error("for_each_pair: a periodic grid of fewer than three cells");
   const double support2 = list.support() * list.support();
   static std::vector<Acc> acc;  // (as the list mode's: kept between calls)
   const auto n = static_cast<std::uint32_t>(pos.size());
@@ -468,8 +523,10 @@ void for_each_pair_gather(Policy, const NeighbourList& list, const std::vector<V
     int nc = 0;
     for (int dx = -1; dx <= 1; ++dx) {
       int x = cx + dx;
-      if (periodic) x = (x + nx) % nx;
-      else if (x < 0 || x >= nx) continue;
+      if (periodic)
+        x = (x + nx) % nx;
+      else if (x < 0 || x >= nx)
+        continue;
       for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, nz - 1); ++z) {
         b[nc] = start[grid.cell_index(x, z)];
         e[nc++] = start[grid.cell_index(x, z) + 1];
@@ -485,7 +542,10 @@ void for_each_pair_gather(Policy, const NeighbourList& list, const std::vector<V
           const double r2 = norm2(rij);
           if (!(r2 < support2) || j == i) continue;
           const double r = std::sqrt(r2);
-          ia.pair(i, Neighbour{j, rij, r2, r, kernel.grad_factor(r), detail::needs_kernel_value<Interaction>() ? kernel.W(r) : 0.0}, a);
+          ia.pair(i,
+                  Neighbour{j, rij, r2, r, kernel.grad_factor(r),
+                            detail::needs_kernel_value<Interaction>() ? kernel.W(r) : 0.0},
+                  a);
         }
       acc[i] = std::move(a);
     }
@@ -513,14 +573,15 @@ void for_each_pair_gather(Policy, const NeighbourList& list, const std::vector<V
 }
 
 template <class Policy, class Interaction>
-void for_each_pair(Policy policy, const NeighbourList& list, const std::vector<Vec>& pos, const Interaction& ia) {
+void for_each_pair(Policy policy, const NeighbourList& list, const std::vector<Vec>& pos,
+                   const Interaction& ia) {
   for_each_pair(policy, list, pos, NoKernel{}, ia);
 }
 
 // Same contract, O(N^2): the brute-force twin used by the tests (STYLE.md §5).
 template <class Kernel, class Interaction>
-void for_each_pair_brute_force(const NeighbourList& list, const std::vector<Vec>& pos, const Kernel& kernel,
-                               const Interaction& shared) {
+void for_each_pair_brute_force(const NeighbourList& list, const std::vector<Vec>& pos,
+                               const Kernel& kernel, const Interaction& shared) {
   Interaction ia = shared;  // (one thread: thread 0's reductions)
   if constexpr (requires { ia.bind_thread(0); }) ia.bind_thread(0);
   using Acc = decltype(ia.begin(0));
@@ -531,8 +592,10 @@ void for_each_pair_brute_force(const NeighbourList& list, const std::vector<Vec>
     if (ia.wants(i)) acc[i] = ia.begin(i);
   for (std::uint32_t i = 0; i < n; ++i) {
     [[maybe_unused]] auto local = [&] {
-      if constexpr (detail::WithLocal<Interaction, Acc>) return typename Interaction::Local{};
-      else return 0;
+      if constexpr (detail::WithLocal<Interaction, Acc>)
+        return typename Interaction::Local{};
+      else
+        return 0;
     }();
     for (std::uint32_t j = 0; j < n; ++j) {
       if (j == i) continue;
@@ -558,7 +621,8 @@ void for_each_pair_brute_force(const NeighbourList& list, const std::vector<Vec>
 }
 
 template <class Interaction>
-void for_each_pair_brute_force(const NeighbourList& list, const std::vector<Vec>& pos, const Interaction& ia) {
+void for_each_pair_brute_force(const NeighbourList& list, const std::vector<Vec>& pos,
+                               const Interaction& ia) {
   for_each_pair_brute_force(list, pos, NoKernel{}, ia);
 }
 

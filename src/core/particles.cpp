@@ -11,7 +11,8 @@ namespace {
 // index): no scratch copy of a field is allocated or kept. Walking a cycle forwards reads each
 // old value before it is overwritten; the last index of the cycle takes the first one's.
 template <class T>
-void permute_field(std::vector<T>& v, const std::vector<std::uint32_t>& perm, const std::vector<std::uint32_t>& cycles) {
+void permute_field(std::vector<T>& v, const std::vector<std::uint32_t>& perm,
+                   const std::vector<std::uint32_t>& cycles) {
   for (const std::uint32_t first : cycles) {
     const T keep = v[first];
     std::uint32_t i = first;
@@ -30,30 +31,55 @@ void compact_field(std::vector<T>& v, const std::vector<std::uint8_t>& flag) {
 
 void Particles::resize(std::size_t n) {
   for_each_state_field(*this, [n](auto& v) { v.resize(n); });
-  press.resize(n); acc.resize(n); drho.resize(n); eta.resize(n);
+  press.resize(n);
+  acc.resize(n);
+  drho.resize(n);
+  eta.resize(n);
   if (position_correction) xsph.resize(n);
-  if (rheology_fields) { shear_rate.resize(n); tau_y.resize(n); conc.resize(n); sps.resize(n); }
+  if (rheology_fields) {
+    shear_rate.resize(n);
+    tau_y.resize(n);
+    conc.resize(n);
+    sps.resize(n);
+  }
 }
 
 void Particles::reserve(std::size_t n) {
   for_each_state_field(*this, [n](auto& v) { v.reserve(n); });
-  press.reserve(n); acc.reserve(n); drho.reserve(n); eta.reserve(n);
+  press.reserve(n);
+  acc.reserve(n);
+  drho.reserve(n);
+  eta.reserve(n);
   if (position_correction) xsph.reserve(n);
-  if (rheology_fields) { shear_rate.reserve(n); tau_y.reserve(n); conc.reserve(n); sps.reserve(n); }
+  if (rheology_fields) {
+    shear_rate.reserve(n);
+    tau_y.reserve(n);
+    conc.reserve(n);
+    sps.reserve(n);
+  }
 }
 
 void Particles::shrink_to_fit() {
   for_each_state_field(*this, [](auto& v) { v.shrink_to_fit(); });
-  press.shrink_to_fit(); acc.shrink_to_fit(); drho.shrink_to_fit(); xsph.shrink_to_fit(); eta.shrink_to_fit();
-  shear_rate.shrink_to_fit(); tau_y.shrink_to_fit(); conc.shrink_to_fit(); sps.shrink_to_fit();
+  press.shrink_to_fit();
+  acc.shrink_to_fit();
+  drho.shrink_to_fit();
+  xsph.shrink_to_fit();
+  eta.shrink_to_fit();
+  shear_rate.shrink_to_fit();
+  tau_y.shrink_to_fit();
+  conc.shrink_to_fit();
+  sps.shrink_to_fit();
 }
 
 namespace {
 // An optional field: sized to n (new entries zero) or dropped with its memory freed.
 template <class... T>
 void keep_or_free(bool keep, std::size_t n, std::vector<T>&... v) {
-  if (keep) (v.resize(n), ...);
-  else (std::vector<T>().swap(v), ...);
+  if (keep)
+    (v.resize(n), ...);
+  else
+    (std::vector<T>().swap(v), ...);
 }
 }  // namespace
 
@@ -89,9 +115,16 @@ void Particles::keep_position_correction(bool keep) {
 void Particles::push(const Vec& x, const Vec& u, double rho_, double m, Kind k, std::uint8_t ph) {
   const std::size_t i = size();
   resize(i + 1);
-  pos[i] = x; vel[i] = u; rho[i] = rho_; mass[i] = m; kind[i] = k; phase[i] = ph;
+  pos[i] = x;
+  vel[i] = u;
+  rho[i] = rho_;
+  mass[i] = m;
+  kind[i] = k;
+  phase[i] = ph;
   id[i] = static_cast<std::uint32_t>(i);
-  pos0[i] = x; vel0[i] = u; rho0[i] = rho_;
+  pos0[i] = x;
+  vel0[i] = u;
+  rho0[i] = rho_;
 }
 
 void Particles::permute(const std::vector<std::uint32_t>& perm) {
@@ -114,7 +147,9 @@ void Particles::permute(const std::vector<std::uint32_t>& perm) {
   thread_local std::vector<std::function<void()>> task_storage;
   std::vector<std::function<void()>>& jobs = task_storage;
   jobs.clear();
-  for_each_state_field(*this, [&](auto& v) { jobs.emplace_back([&v, &perm, &cycles] { permute_field(v, perm, cycles); }); });
+  for_each_state_field(*this, [&](auto& v) {
+    jobs.emplace_back([&v, &perm, &cycles] { permute_field(v, perm, cycles); });
+  });
   const int njobs = static_cast<int>(jobs.size());
 #pragma omp parallel for schedule(dynamic, 1) if (perm.size() >= kParallelLoopMin)
   for (int k = 0; k < njobs; ++k) jobs[k]();

@@ -17,17 +17,17 @@ struct Particles {
   std::vector<double> p_background;  // Tait background pressure per particle (MODEL.md §7): a state
                                      // field only while background (a case with sediment; else 0)
   std::vector<Kind> kind;
-  std::vector<std::uint8_t> phase;     // fluid: phase index; boundary: index of its fluid-facing phase
-  std::vector<std::uint8_t> layer;     // boundary: 0 on the wall line (repulsive source), 1.. outward
-  std::vector<std::uint8_t> no_slip;   // boundary: takes part in the viscous sum
-  std::vector<std::uint16_t> motion;   // boundary: motion index (0 = fixed)
-  std::vector<std::uint32_t> id;       // stable identity across sorting
+  std::vector<std::uint8_t> phase;  // fluid: phase index; boundary: index of its fluid-facing phase
+  std::vector<std::uint8_t> layer;  // boundary: 0 on the wall line (repulsive source), 1.. outward
+  std::vector<std::uint8_t> no_slip;  // boundary: takes part in the viscous sum
+  std::vector<std::uint16_t> motion;  // boundary: motion index (0 = fixed)
+  std::vector<std::uint32_t> id;      // stable identity across sorting
   // The wall geometry of a boundary particle: state fields only while wall_geometry (the
   // repulsive and pressure-extrapolated walls, and shifting, read them; dynamic boundary
   // particles need them only at set-up); empty otherwise.
-  std::vector<Vec> normal;             // boundary: unit normal pointing into the fluid
-  std::vector<double> wall_dist;       // boundary: distance behind the wall line (layer * spacing)
-  std::vector<double> spacing;         // boundary: spacing of its wall (Delta b)
+  std::vector<Vec> normal;        // boundary: unit normal pointing into the fluid
+  std::vector<double> wall_dist;  // boundary: distance behind the wall line (layer * spacing)
+  std::vector<double> spacing;    // boundary: spacing of its wall (Delta b)
   // integrator start-of-step copies
   std::vector<Vec> pos0, vel0;
   std::vector<double> rho0;
@@ -48,18 +48,18 @@ struct Particles {
   bool wall_geometry = true;
 
   // --- derived per evaluation ---
-  std::vector<double> press;           // from the EOS
-  std::vector<Vec> acc;                // du/dt
-  std::vector<double> drho;            // drho/dt
-  std::vector<Vec> xsph;               // the position update's correction (XSPH, shifting): sized
-                                       // only while position_correction (a case with either)
-  std::vector<double> eta;             // effective dynamic viscosity (Pa s)
+  std::vector<double> press;  // from the EOS
+  std::vector<Vec> acc;       // du/dt
+  std::vector<double> drho;   // drho/dt
+  std::vector<Vec> xsph;      // the position update's correction (XSPH, shifting): sized
+                              // only while position_correction (a case with either)
+  std::vector<double> eta;    // effective dynamic viscosity (Pa s)
   // The velocity-gradient fields: sized only while rheology_fields (a case with SPS or a sediment
   // phase); empty otherwise (their values would all be 0: the outputs write 0).
-  std::vector<double> shear_rate;      // |gamma_dot| (P-16)
-  std::vector<double> tau_y;           // yield stress (Pa)
-  std::vector<double> conc;            // sediment concentration C (P-21)
-  std::vector<SymTensor> sps;          // SPS stress / rho (MODEL.md §4)
+  std::vector<double> shear_rate;  // |gamma_dot| (P-16)
+  std::vector<double> tau_y;       // yield stress (Pa)
+  std::vector<double> conc;        // sediment concentration C (P-21)
+  std::vector<SymTensor> sps;      // SPS stress / rho (MODEL.md §4)
   bool rheology_fields = true;
   bool position_correction = true;
 
@@ -101,14 +101,30 @@ struct Particles {
 // are kept); works on const and non-const particles.
 template <class P, class F>
 void for_each_state_field(P& p, F&& f) {
-  f(p.pos); f(p.vel); f(p.rho); f(p.mass);
+  f(p.pos);
+  f(p.vel);
+  f(p.rho);
+  f(p.mass);
   if (p.background) f(p.p_background);
-  f(p.kind); f(p.phase);
-  f(p.layer); f(p.no_slip); f(p.motion); f(p.id);
-  if (p.wall_geometry) { f(p.normal); f(p.wall_dist); f(p.spacing); }
-  f(p.pos0); f(p.vel0); f(p.rho0);
+  f(p.kind);
+  f(p.phase);
+  f(p.layer);
+  f(p.no_slip);
+  f(p.motion);
+  f(p.id);
+  if (p.wall_geometry) {
+    f(p.normal);
+    f(p.wall_dist);
+    f(p.spacing);
+  }
+  f(p.pos0);
+  f(p.vel0);
+  f(p.rho0);
   if (p.lagged_sps) f(p.sps_lagged);
-  if (p.lagged_rheology) { f(p.shear_lagged); f(p.conc_lagged); }
+  if (p.lagged_rheology) {
+    f(p.shear_lagged);
+    f(p.conc_lagged);
+  }
   if (p.viscous_guess) f(p.viscous_rate);
 }
 

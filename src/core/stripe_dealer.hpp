@@ -9,13 +9,13 @@
 // a stripe never changes a result: a stripe's sums have a fixed order, and the colours keep
 // two threads from writing to one particle.
 #pragma once
+#include <omp.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <memory>
 #include <vector>
-
-#include <omp.h>
 
 namespace sedsph {
 
@@ -32,10 +32,13 @@ class StripeDealer {
     items_ = nullptr;
     first_ = first;
     step_ = step;
-    deal_count(stripe_start, static_cast<std::uint32_t>(ns > first ? (ns - first + step - 1) / step : 0), threads);
+    deal_count(stripe_start,
+               static_cast<std::uint32_t>(ns > first ? (ns - first + step - 1) / step : 0),
+               threads);
   }
   // The same for the stripes listed in items (ascending; the vector must outlive the sweep).
-  void deal(const std::vector<std::uint32_t>& stripe_start, const std::vector<std::uint32_t>& items, int threads) {
+  void deal(const std::vector<std::uint32_t>& stripe_start, const std::vector<std::uint32_t>& items,
+            int threads) {
     items_ = items.data();
     deal_count(stripe_start, static_cast<std::uint32_t>(items.size()), threads);
   }
@@ -60,7 +63,8 @@ class StripeDealer {
       for (std::uint64_t v = own.load(std::memory_order_relaxed);;) {
         const std::uint32_t front = low(v), back = high(v);
         if (front >= back) break;
-        if (own.compare_exchange_weak(v, pack(front + 1, back), std::memory_order_relaxed)) return stripe(front);
+        if (own.compare_exchange_weak(v, pack(front + 1, back), std::memory_order_relaxed))
+          return stripe(front);
       }
     }
     for (int k = 1; k <= threads_; ++k) {  // the others' shares, from their back
@@ -70,20 +74,23 @@ class StripeDealer {
       for (std::uint64_t v = theirs.load(std::memory_order_relaxed);;) {
         const std::uint32_t front = low(v), back = high(v);
         if (front >= back) break;
-        if (theirs.compare_exchange_weak(v, pack(front, back - 1), std::memory_order_relaxed)) return stripe(back - 1);
+        if (theirs.compare_exchange_weak(v, pack(front, back - 1), std::memory_order_relaxed))
+          return stripe(back - 1);
       }
     }
     return -1;
   }
   // the shares of the stripes stripe(0 .. count)
-  void deal_count(const std::vector<std::uint32_t>& stripe_start, std::uint32_t count, int threads) {
+  void deal_count(const std::vector<std::uint32_t>& stripe_start, std::uint32_t count,
+                  int threads) {
     if (threads > capacity_) {
       share_ = std::make_unique<Share[]>(static_cast<std::size_t>(threads));
       capacity_ = threads;
     }
     threads_ = threads;
     const std::uint64_t n = stripe_start.back();
-    const std::uint64_t part = std::max<std::uint64_t>(1, (n + static_cast<std::uint64_t>(threads) - 1) / static_cast<std::uint64_t>(threads));
+    const std::uint64_t part = std::max<std::uint64_t>(
+        1, (n + static_cast<std::uint64_t>(threads) - 1) / static_cast<std::uint64_t>(threads));
     // (the owner of a stripe never decreases along the stripes: each share is one range of q)
     std::uint32_t q = 0;
     for (int t = 0; t < threads; ++t) {
@@ -91,23 +98,31 @@ class StripeDealer {
       while (q < count) {
         const int s = stripe(q);
         const std::uint64_t middle = (std::uint64_t{stripe_start[s]} + stripe_start[s + 1]) / 2;
-        if (std::min<std::uint64_t>(middle / part, static_cast<std::uint64_t>(threads - 1)) != static_cast<std::uint64_t>(t)) break;
+        if (std::min<std::uint64_t>(middle / part, static_cast<std::uint64_t>(threads - 1)) !=
+            static_cast<std::uint64_t>(t))
+          break;
         ++q;
       }
       share_[t].v.store(pack(front, q), std::memory_order_relaxed);
     }
   }
-  static std::uint64_t pack(std::uint32_t front, std::uint32_t back) { return front | (std::uint64_t{back} << 32); }
+  static std::uint64_t pack(std::uint32_t front, std::uint32_t back) {
+    return front | (std::uint64_t{back} << 32);
+  }
   static std::uint32_t low(std::uint64_t v) { return static_cast<std::uint32_t>(v); }
   static std::uint32_t high(std::uint64_t v) { return static_cast<std::uint32_t>(v >> 32); }
-  int stripe(std::uint32_t q) const { return items_ ? static_cast<int>(items_[q]) : first_ + static_cast<int>(q) * step_; }
+  int stripe(std::uint32_t q) const {
+    return items_ ? static_cast<int>(items_[q]) : first_ + static_cast<int>(q) * step_;
+  }
 
   const std::uint32_t* items_ = nullptr;  // the stripes dealt, if listed; else first + q step
   int first_ = 0, step_ = 1, threads_ = 0, capacity_ = 0;
   // per thread: the positions q of its share still to sweep, [front, back), packed in one word
   // (stripe(q)); one cache line each, so that a thread's own claims do not take the
   // line from the other cores
-  struct alignas(64) Share { std::atomic<std::uint64_t> v{0}; };
+  struct alignas(64) Share {
+    std::atomic<std::uint64_t> v{0};
+  };
   std::unique_ptr<Share[]> share_;
 };
 

@@ -13,18 +13,32 @@ struct VecT {
   std::array<S, D> c{};
   constexpr S& operator[](int k) { return c[k]; }
   constexpr const S& operator[](int k) const { return c[k]; }
-  constexpr VecT& operator+=(const VecT& o) { for (int k = 0; k < D; ++k) c[k] += o.c[k]; return *this; }
-  constexpr VecT& operator-=(const VecT& o) { for (int k = 0; k < D; ++k) c[k] -= o.c[k]; return *this; }
-  constexpr VecT& operator*=(const S& s) { for (int k = 0; k < D; ++k) c[k] *= s; return *this; }
+  constexpr VecT& operator+=(const VecT& o) {
+    for (int k = 0; k < D; ++k) c[k] += o.c[k];
+    return *this;
+  }
+  constexpr VecT& operator-=(const VecT& o) {
+    for (int k = 0; k < D; ++k) c[k] -= o.c[k];
+    return *this;
+  }
+  constexpr VecT& operator*=(const S& s) {
+    for (int k = 0; k < D; ++k) c[k] *= s;
+    return *this;
+  }
   friend constexpr VecT operator+(VecT a, const VecT& b) { return a += b; }
   friend constexpr VecT operator-(VecT a, const VecT& b) { return a -= b; }
   friend constexpr VecT operator*(VecT a, const S& s) { return a *= s; }
   friend constexpr VecT operator*(const S& s, VecT a) { return a *= s; }
   friend constexpr S dot(const VecT& a, const VecT& b) {
-    S s = 0; for (int k = 0; k < D; ++k) s += a.c[k] * b.c[k]; return s;
+    S s = 0;
+    for (int k = 0; k < D; ++k) s += a.c[k] * b.c[k];
+    return s;
   }
   friend constexpr S norm2(const VecT& a) { return dot(a, a); }
-  friend S norm(const VecT& a) { using std::sqrt; return sqrt(norm2(a)); }
+  friend S norm(const VecT& a) {
+    using std::sqrt;
+    return sqrt(norm2(a));
+  }
 };
 
 using Vec = VecT<kDim>;
@@ -34,7 +48,9 @@ template <class S = double>
 struct SymTensorT {
   S xx = 0, xz = 0, zz = 0;
   // contraction T·v
-  VecT<kDim, S> dot(const VecT<kDim, S>& v) const { return {{xx * v[0] + xz * v[1], xz * v[0] + zz * v[1]}}; }
+  VecT<kDim, S> dot(const VecT<kDim, S>& v) const {
+    return {{xx * v[0] + xz * v[1], xz * v[0] + zz * v[1]}};
+  }
 };
 using SymTensor = SymTensorT<>;
 

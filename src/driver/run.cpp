@@ -1,5 +1,9 @@
 #include "driver/run.hpp"
 
+#include <omp.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -11,13 +15,10 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <omp.h>
 #include <sstream>
-#include <sys/resource.h>
-#include <unistd.h>
 
-#include "core/threads.hpp"
 #include "analysis/observables.hpp"
+#include "core/threads.hpp"
 #include "io/atomic_file.hpp"
 #include "io/case_file.hpp"
 #include "io/checkpoint.hpp"
@@ -45,7 +46,8 @@ extern "C" void on_signal(int sig) {
 void hold_for_second_signal_if_testing() {
   static const bool hold = std::getenv("SEDSPH_TEST_HOLD_AFTER_SIGNAL") != nullptr;
   if (!hold) return;
-  std::cerr << "sedsph: holding after the first signal (SEDSPH_TEST_HOLD_AFTER_SIGNAL)" << std::endl;
+  std::cerr << "sedsph: holding after the first signal (SEDSPH_TEST_HOLD_AFTER_SIGNAL)"
+            << std::endl;
   while (true) ::pause();  // the second signal's handler exits the process
 }
 
@@ -69,7 +71,8 @@ class SignalGuard {
   SignalGuard& operator=(const SignalGuard&) = delete;
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 std::string frame_name(std::size_t k) {
@@ -98,7 +101,9 @@ class RunOutput {
     if (any_water && any_sediment) {
       std::vector<bool> water;
       for (const auto& ph : cfg.phases) water.push_back(!ph.is_sediment());
-      front_filter_ = [water](const Particles& p, std::size_t i) { return p.is_fluid(i) && water[p.phase[i]]; };
+      front_filter_ = [water](const Particles& p, std::size_t i) {
+        return p.is_fluid(i) && water[p.phase[i]];
+      };
     }
   }
 
@@ -117,8 +122,8 @@ class RunOutput {
         ++nrows_;
       }
       if (nrows_ != s.series_rows)
-        throw IoError(dir_ + "/series.csv has " + std::to_string(nrows_) + " rows, the checkpoint expects " +
-                      std::to_string(s.series_rows));
+        throw IoError(dir_ + "/series.csv has " + std::to_string(nrows_) +
+                      " rows, the checkpoint expects " + std::to_string(s.series_rows));
       out.commit();
       series_started_ = true;
     }
@@ -146,8 +151,8 @@ class RunOutput {
     r << std::setprecision(10) << sim.time() << "," << sim.step_count() << "," << sim.dt() << ","
       << to_string(sim.dt_limit()) << "," << s.kinetic_energy;
     for (double m : s.mass_per_phase) r << "," << std::setprecision(17) << m;
-    r << std::setprecision(10) << "," << s.max_speed << "," << s.fluid << "," << s.boundary << "," << sim.escaped()
-      << "," << front_position(sim, front_filter_) << "," << wall << "\n";
+    r << std::setprecision(10) << "," << s.max_speed << "," << s.fluid << "," << s.boundary << ","
+      << sim.escaped() << "," << front_position(sim, front_filter_) << "," << wall << "\n";
     pending_ += r.str();
     ++nrows_;
   }
@@ -178,7 +183,8 @@ class RunOutput {
       std::ifstream in(path, std::ios::binary);
       if (!in) throw IoError("cannot read " + path);
       char chunk[1 << 14];
-      while (in.read(chunk, sizeof chunk) || in.gcount() > 0) out.write(chunk, static_cast<std::size_t>(in.gcount()));
+      while (in.read(chunk, sizeof chunk) || in.gcount() > 0)
+        out.write(chunk, static_cast<std::size_t>(in.gcount()));
     }
     out.write(pending_);
     out.commit();
@@ -191,7 +197,8 @@ class RunOutput {
     s.series_rows = nrows_;
     s.frames = frames_;
     std::ostringstream name;
-    name << dir_ << "/checkpoints/ckpt_" << std::setw(10) << std::setfill('0') << sim.step_count() << ".bin";
+    name << dir_ << "/checkpoints/ckpt_" << std::setw(10) << std::setfill('0') << sim.step_count()
+         << ".bin";
     write_checkpoint(name.str(), sim.particles(), s);
     auto all = list_checkpoints(dir_);
     std::error_code ec;
@@ -205,7 +212,8 @@ class RunOutput {
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(dir + "/checkpoints", ec)) {
       const std::string n = e.path().filename().string();
-      if (n.rfind("ckpt_", 0) == 0 && e.path().extension() == ".bin") files.push_back(e.path().string());
+      if (n.rfind("ckpt_", 0) == 0 && e.path().extension() == ".bin")
+        files.push_back(e.path().string());
     }
     std::sort(files.rbegin(), files.rend());
     return files;
@@ -221,7 +229,8 @@ class RunOutput {
       cols.push_back(surface_profile(sim, phase_is(static_cast<int>(k))));
       h << ",top_" << cfg_.phases[k].name;
       if (cfg_.phases[k].is_sediment()) {
-        cols.push_back(surface_profile(sim, phase_slower_than(static_cast<int>(k), cfg_.bed_speed_threshold)));
+        cols.push_back(
+            surface_profile(sim, phase_slower_than(static_cast<int>(k), cfg_.bed_speed_threshold)));
         h << ",bed_" << cfg_.phases[k].name;
       }
     }
@@ -247,9 +256,12 @@ class RunOutput {
 
 std::string fmt_seconds(double s) {
   std::ostringstream os;
-  if (s < 120) os << std::fixed << std::setprecision(0) << s << " s";
-  else if (s < 7200) os << std::fixed << std::setprecision(1) << s / 60 << " min";
-  else os << std::fixed << std::setprecision(1) << s / 3600 << " h";
+  if (s < 120)
+    os << std::fixed << std::setprecision(0) << s << " s";
+  else if (s < 7200)
+    os << std::fixed << std::setprecision(1) << s / 60 << " min";
+  else
+    os << std::fixed << std::setprecision(1) << s / 3600 << " h";
   return os.str();
 }
 
@@ -258,14 +270,17 @@ std::string first_difference(const std::string& a, const std::string& b) {
   std::istringstream sa(a), sb(b);
   std::string la, lb;
   while (true) {
-    const bool ga = static_cast<bool>(std::getline(sa, la)), gb = static_cast<bool>(std::getline(sb, lb));
+    const bool ga = static_cast<bool>(std::getline(sa, la)),
+               gb = static_cast<bool>(std::getline(sb, lb));
     if (!ga && !gb) return "";
-    if (!ga || !gb || la != lb) return "checkpoint has '" + (ga ? la : "") + "', the case has '" + (gb ? lb : "") + "'";
+    if (!ga || !gb || la != lb)
+      return "checkpoint has '" + (ga ? la : "") + "', the case has '" + (gb ? lb : "") + "'";
   }
 }
 
 // The newest checkpoint of dir that reads back intact; older ones are tried if it does not.
-bool load_newest_checkpoint(const std::string& dir, Checkpoint& out, std::string& used, std::string& why) {
+bool load_newest_checkpoint(const std::string& dir, Checkpoint& out, std::string& used,
+                            std::string& why) {
   for (const auto& f : RunOutput::list_checkpoints(dir)) {
     try {
       out = read_checkpoint(f);
@@ -293,14 +308,16 @@ double peak_resident_bytes() {
   std::ifstream status("/proc/self/status");
   std::string line;
   while (std::getline(status, line))
-    if (line.rfind("VmHWM:", 0) == 0) return 1024.0 * std::stod(line.substr(6));  // "VmHWM:  11256 kB"
+    if (line.rfind("VmHWM:", 0) == 0)
+      return 1024.0 * std::stod(line.substr(6));  // "VmHWM:  11256 kB"
   struct rusage ru {};
   ::getrusage(RUSAGE_SELF, &ru);
   return ru.ru_maxrss * 1024.0;
 }
 
 // steps, wall: this run's (a restart's window); first_step: the step it started from.
-std::string performance_report(const Simulation& sim, long steps, long first_step, double wall, const std::string& dir) {
+std::string performance_report(const Simulation& sim, long steps, long first_step, double wall,
+                               const std::string& dir) {
   const StepTimings& t = sim.timings();
   const double timed = t.neighbours + t.rates + t.viscous + t.integration;
   const double n = static_cast<double>(sim.particles().size());
@@ -308,29 +325,41 @@ std::string performance_report(const Simulation& sim, long steps, long first_ste
   const double pairs_per_eval = t.evaluations ? static_cast<double>(t.pairs) / t.evaluations : 0;
   const double ns_per_pair = t.pairs ? 1e9 * t.rates / static_cast<double>(t.pairs) : 0;
   std::ostringstream js;
-  js << std::setprecision(6) << "{\n  \"particles\": " << sim.particles().size() << ",\n  \"steps\": "
-     << steps << ",\n  \"first_step\": " << first_step << ",\n  \"threads\": " << omp_get_max_threads() << ",\n  \"wall_s\": " << wall
-     << ",\n  \"neighbour_search_s\": " << t.neighbours << ",\n  \"neighbour_list_builds\": " << t.list_builds
-     << ",\n  \"rate_evaluation_s\": " << t.rates
-     << ",\n  \"implicit_viscosity_s\": " << t.viscous << ",\n  \"implicit_solves\": " << t.viscous_solves
-     << ",\n  \"implicit_iterations\": " << t.viscous_iterations << ",\n  \"implicit_unconverged\": " << t.viscous_unconverged
-     << ",\n  \"integration_s\": " << t.integration << ",\n  \"output_and_other_s\": " << wall - timed
-     << ",\n  \"rate_evaluations\": " << t.evaluations << ",\n  \"pairs_per_evaluation\": " << pairs_per_eval
-     << ",\n  \"ns_per_pair\": " << ns_per_pair << ",\n  \"peak_rss_bytes_per_particle\": " << bytes_per_particle
-     << "\n}\n";
+  js << std::setprecision(6) << "{\n  \"particles\": " << sim.particles().size()
+     << ",\n  \"steps\": " << steps << ",\n  \"first_step\": " << first_step
+     << ",\n  \"threads\": " << omp_get_max_threads() << ",\n  \"wall_s\": " << wall
+     << ",\n  \"neighbour_search_s\": " << t.neighbours
+     << ",\n  \"neighbour_list_builds\": " << t.list_builds
+     << ",\n  \"rate_evaluation_s\": " << t.rates << ",\n  \"implicit_viscosity_s\": " << t.viscous
+     << ",\n  \"implicit_solves\": " << t.viscous_solves
+     << ",\n  \"implicit_iterations\": " << t.viscous_iterations
+     << ",\n  \"implicit_unconverged\": " << t.viscous_unconverged
+     << ",\n  \"integration_s\": " << t.integration
+     << ",\n  \"output_and_other_s\": " << wall - timed
+     << ",\n  \"rate_evaluations\": " << t.evaluations
+     << ",\n  \"pairs_per_evaluation\": " << pairs_per_eval
+     << ",\n  \"ns_per_pair\": " << ns_per_pair
+     << ",\n  \"peak_rss_bytes_per_particle\": " << bytes_per_particle << "\n}\n";
   write_file_atomic(dir + "/performance.json", js.str());
   auto pct = [&](double x) { return wall > 0 ? 100.0 * x / wall : 0.0; };
   std::ostringstream os;
-  os << std::fixed << std::setprecision(1) << "time: neighbour search " << t.neighbours << " s (" << pct(t.neighbours)
-     << " %, " << t.list_builds << " list builds), rate evaluation " << t.rates << " s (" << pct(t.rates) << " %), "
-     << (t.viscous_solves ? "implicit viscosity " + fixed1(t.viscous) + " s (" + fixed1(pct(t.viscous)) + " %, " +
-                                std::to_string(t.viscous_iterations / t.viscous_solves) + " CG iterations per solve" +
-                                (t.viscous_unconverged ? ", " + std::to_string(t.viscous_unconverged) + " solves hit the iteration cap" : std::string()) + "), "
-                          : std::string())
-     << "integration " << t.integration << " s ("
-     << pct(t.integration) << " %), output and other " << wall - timed << " s (" << pct(wall - timed) << " %); "
-     << std::setprecision(0) << pairs_per_eval << " pairs per evaluation, " << std::setprecision(2) << ns_per_pair
-     << " ns per pair; peak memory " << std::setprecision(0) << bytes_per_particle << " bytes per particle";
+  os << std::fixed << std::setprecision(1) << "time: neighbour search " << t.neighbours << " s ("
+     << pct(t.neighbours) << " %, " << t.list_builds << " list builds), rate evaluation " << t.rates
+     << " s (" << pct(t.rates) << " %), "
+     << (t.viscous_solves
+             ? "implicit viscosity " + fixed1(t.viscous) + " s (" + fixed1(pct(t.viscous)) +
+                   " %, " + std::to_string(t.viscous_iterations / t.viscous_solves) +
+                   " CG iterations per solve" +
+                   (t.viscous_unconverged ? ", " + std::to_string(t.viscous_unconverged) +
+                                                " solves hit the iteration cap"
+                                          : std::string()) +
+                   "), "
+             : std::string())
+     << "integration " << t.integration << " s (" << pct(t.integration) << " %), output and other "
+     << wall - timed << " s (" << pct(wall - timed) << " %); " << std::setprecision(0)
+     << pairs_per_eval << " pairs per evaluation, " << std::setprecision(2) << ns_per_pair
+     << " ns per pair; peak memory " << std::setprecision(0) << bytes_per_particle
+     << " bytes per particle";
   return os.str();
 }
 
@@ -345,9 +374,12 @@ std::string config_fingerprint(const Config& cfg) {
 
 int run_case(const Config& cfg, const RunOptions& opt) {
   const bool restart = !opt.restart_dir.empty();
-  const std::string dir = restart ? opt.restart_dir : opt.out_dir.empty() ? "runs/" + cfg.name : opt.out_dir;
+  const std::string dir = restart               ? opt.restart_dir
+                          : opt.out_dir.empty() ? "runs/" + cfg.name
+                                                : opt.out_dir;
   if (restart && !opt.out_dir.empty() && fs::path(opt.out_dir) != fs::path(opt.restart_dir)) {
-    std::cerr << "sedsph: --restart continues the run in its own directory; do not give --out " << opt.out_dir << "\n";
+    std::cerr << "sedsph: --restart continues the run in its own directory; do not give --out "
+              << opt.out_dir << "\n";
     return kBadInput;
   }
   const ThreadChoice threads = apply_thread_policy(opt.threads);
@@ -358,14 +390,18 @@ int run_case(const Config& cfg, const RunOptions& opt) {
   if (restart) {
     std::string why;
     if (!load_newest_checkpoint(dir, ckpt, ckpt_file, why)) {
-      std::cerr << "sedsph: no usable checkpoint in " << dir << "/checkpoints" << (why.empty() ? "" : ": " + why) << "\n";
+      std::cerr << "sedsph: no usable checkpoint in " << dir << "/checkpoints"
+                << (why.empty() ? "" : ": " + why) << "\n";
       return kBadInput;
     }
-    if (!why.empty()) std::cerr << "sedsph: warning: skipped " << why << "restarting from " << ckpt_file << "\n";
-    const std::string diff = first_difference(ckpt.state.config_fingerprint, config_fingerprint(cfg));
+    if (!why.empty())
+      std::cerr << "sedsph: warning: skipped " << why << "restarting from " << ckpt_file << "\n";
+    const std::string diff =
+        first_difference(ckpt.state.config_fingerprint, config_fingerprint(cfg));
     if (!diff.empty()) {
       std::cerr << "sedsph: " << cfg.source_file << " does not describe the run in " << ckpt_file
-                << " (only run.end_time and run.checkpoint_interval may change on restart): " << diff << "\n";
+                << " (only run.end_time and run.checkpoint_interval may change on restart): "
+                << diff << "\n";
       return kBadInput;
     }
   }
@@ -396,7 +432,8 @@ int run_case(const Config& cfg, const RunOptions& opt) {
     RunState rs;
     if (restart) {
       rs = ckpt.state;
-      SolverResume r{rs.time, rs.dt, rs.step, rs.escaped, rs.initial_fluid, static_cast<DtLimit>(rs.dt_limit)};
+      SolverResume r{
+          rs.time, rs.dt, rs.step, rs.escaped, rs.initial_fluid, static_cast<DtLimit>(rs.dt_limit)};
       simp = std::make_unique<Simulation>(cfg, std::move(ckpt.particles), r);
       out->resume(rs);
     } else {
@@ -411,10 +448,14 @@ int run_case(const Config& cfg, const RunOptions& opt) {
     const double first_time = sim.time();
     {
       std::ostringstream os;
-      os << "sedsph " SEDSPH_VERSION " case " << cfg.source_file << ": " << sim.stats().fluid << " fluid + "
-         << sim.stats().boundary << " boundary particles, dx = " << cfg.dx << " m, h = " << cfg.h() << " m, c0 = "
-         << sim.sound_speed() << " m/s, kernel " << to_string(cfg.kernel) << ", " << threads.threads << " threads (" << threads.reason << ")";
-      if (restart) os << "; restarted at t = " << sim.time() << " s, step " << sim.step_count() << " from " << ckpt_file;
+      os << "sedsph " SEDSPH_VERSION " case " << cfg.source_file << ": " << sim.stats().fluid
+         << " fluid + " << sim.stats().boundary << " boundary particles, dx = " << cfg.dx
+         << " m, h = " << cfg.h() << " m, c0 = " << sim.sound_speed() << " m/s, kernel "
+         << to_string(cfg.kernel) << ", " << threads.threads << " threads (" << threads.reason
+         << ")";
+      if (restart)
+        os << "; restarted at t = " << sim.time() << " s, step " << sim.step_count() << " from "
+           << ckpt_file;
       out->log(os.str());
       std::cerr << os.str() << "\n";
     }
@@ -430,8 +471,11 @@ int run_case(const Config& cfg, const RunOptions& opt) {
     }
     auto save_checkpoint = [&] {
       sim.prepare_checkpoint();  // a restart starts from a fresh list: so does the run from here
-      rs.time = sim.time(); rs.dt = sim.dt(); rs.step = sim.step_count();
-      rs.escaped = sim.escaped(); rs.initial_fluid = sim.initial_fluid();
+      rs.time = sim.time();
+      rs.dt = sim.dt();
+      rs.step = sim.step_count();
+      rs.escaped = sim.escaped();
+      rs.initial_fluid = sim.initial_fluid();
       rs.dt_limit = static_cast<std::uint32_t>(sim.dt_limit());
       rs.wall_seconds = wall();
       const std::string f = out->checkpoint(sim, rs);
@@ -447,16 +491,18 @@ int run_case(const Config& cfg, const RunOptions& opt) {
       } catch (const BlowUp& e) {
         out->blowup_frame(sim);
         out->flush_series();
-        const std::string msg = std::string("run stopped: ") + e.what() +
-                                "; the state is in frames/blowup.vtu, the last good frames and checkpoints are kept";
+        const std::string msg =
+            std::string("run stopped: ") + e.what() +
+            "; the state is in frames/blowup.vtu, the last good frames and checkpoints are kept";
         out->log(msg);
         if (tty) std::cerr << "\n";
         std::cerr << "sedsph: " << msg << "\n";
         return kBlowUp;
       }
       if (sim.escaped() != escaped_logged) {
-        out->log(std::to_string(sim.escaped() - escaped_logged) + " fluid particle(s) left the domain box by t = " +
-                 std::to_string(sim.time()) + " s and were removed (" + std::to_string(sim.escaped()) + " in all)");
+        out->log(std::to_string(sim.escaped() - escaped_logged) +
+                 " fluid particle(s) left the domain box by t = " + std::to_string(sim.time()) +
+                 " s and were removed (" + std::to_string(sim.escaped()) + " in all)");
         escaped_logged = sim.escaped();
       }
       bool at_rest = false;
@@ -465,8 +511,9 @@ int run_case(const Config& cfg, const RunOptions& opt) {
         rs.ke_peak = std::max(rs.ke_peak, ke);
         at_rest = rs.ke_peak > 0 && ke < cfg.stop_kinetic_fraction * rs.ke_peak;
         if (at_rest)
-          out->log("at rest: kinetic energy " + std::to_string(ke) + " J/m < run.stop_kinetic_fraction x peak " +
-                   std::to_string(rs.ke_peak) + " J/m at t = " + std::to_string(sim.time()) + " s");
+          out->log("at rest: kinetic energy " + std::to_string(ke) +
+                   " J/m < run.stop_kinetic_fraction x peak " + std::to_string(rs.ke_peak) +
+                   " J/m at t = " + std::to_string(sim.time()) + " s");
       }
       if (sim.time() >= rs.next_row - eps_t || at_rest) {
         out->series_row(sim, wall());
@@ -474,24 +521,28 @@ int run_case(const Config& cfg, const RunOptions& opt) {
       }
       const bool interrupted = g_signal.load() != 0;
       if (interrupted) hold_for_second_signal_if_testing();
-      if (sim.time() >= rs.next_frame - eps_t || sim.time() >= cfg.end_time - eps_t || at_rest || interrupted) {
+      if (sim.time() >= rs.next_frame - eps_t || sim.time() >= cfg.end_time - eps_t || at_rest ||
+          interrupted) {
         out->frame(sim);
         std::ostringstream os;
-        os << "t = " << sim.time() << " s, step " << sim.step_count() << ", dt = " << sim.dt() << " s ("
-           << to_string(sim.dt_limit()) << "-limited), KE = " << sim.stats().kinetic_energy << " J/m, wall "
-           << std::fixed << std::setprecision(1) << wall() << " s";
+        os << "t = " << sim.time() << " s, step " << sim.step_count() << ", dt = " << sim.dt()
+           << " s (" << to_string(sim.dt_limit())
+           << "-limited), KE = " << sim.stats().kinetic_energy << " J/m, wall " << std::fixed
+           << std::setprecision(1) << wall() << " s";
         out->log(os.str());
         while (rs.next_frame <= sim.time() + eps_t) rs.next_frame += cfg.output_interval;
       }
       if (sim.time() >= rs.next_checkpoint - eps_t) {
-        while (rs.next_checkpoint <= sim.time() + eps_t) rs.next_checkpoint += cfg.checkpoint_interval;
+        while (rs.next_checkpoint <= sim.time() + eps_t)
+          rs.next_checkpoint += cfg.checkpoint_interval;
         save_checkpoint();
       }
       if (interrupted) {
         save_checkpoint();
-        const std::string msg = std::string("interrupted by ") + (g_signal.load() == SIGINT ? "SIGINT" : "SIGTERM") +
-                                " at t = " + std::to_string(sim.time()) + " s; continue with: sedsph run " +
-                                cfg.source_file + " --restart " + dir;
+        const std::string msg =
+            std::string("interrupted by ") + (g_signal.load() == SIGINT ? "SIGINT" : "SIGTERM") +
+            " at t = " + std::to_string(sim.time()) + " s; continue with: sedsph run " +
+            cfg.source_file + " --restart " + dir;
         out->log(msg);
         if (tty) std::cerr << "\n";
         std::cerr << "sedsph: " << msg << "\n";
@@ -502,9 +553,10 @@ int run_case(const Config& cfg, const RunOptions& opt) {
         last_progress = wall();
         const double rate = sim.step_count() / std::max(wall(), 1e-9);
         const double eta = (cfg.end_time - sim.time()) / std::max(sim.time(), 1e-30) * wall();
-        std::cerr << (tty ? "\r" : "") << "t = " << std::setprecision(4) << sim.time() << " / " << cfg.end_time
-                  << " s  " << std::fixed << std::setprecision(0) << rate << " steps/s  ETA " << fmt_seconds(eta)
-                  << std::defaultfloat << "    " << (tty ? "" : "\n") << std::flush;
+        std::cerr << (tty ? "\r" : "") << "t = " << std::setprecision(4) << sim.time() << " / "
+                  << cfg.end_time << " s  " << std::fixed << std::setprecision(0) << rate
+                  << " steps/s  ETA " << fmt_seconds(eta) << std::defaultfloat << "    "
+                  << (tty ? "" : "\n") << std::flush;
       }
     }
     if (opt.progress && tty) std::cerr << "\n";
@@ -512,21 +564,28 @@ int run_case(const Config& cfg, const RunOptions& opt) {
     // The speed is this run's own (its steps in its wall time); a restart also names the totals.
     const long steps = sim.step_count() - first_step;
     const double run_wall = wall() - wall0;
-    const double ns = 1e9 * run_wall / (static_cast<double>(std::max(steps, 1L)) * sim.particles().size());
+    const double ns =
+        1e9 * run_wall / (static_cast<double>(std::max(steps, 1L)) * sim.particles().size());
     std::ostringstream os;
-    os << "finished: t = " << sim.time() << " s in " << steps << " steps, " << std::fixed << std::setprecision(1)
-       << run_wall << " s wall, " << std::setprecision(0) << ns << " ns per particle per step";
+    os << "finished: t = " << sim.time() << " s in " << steps << " steps, " << std::fixed
+       << std::setprecision(1) << run_wall << " s wall, " << std::setprecision(0) << ns
+       << " ns per particle per step";
     if (restart)
-      os << " (this run, from t = " << std::defaultfloat << first_time << " s; in all " << sim.step_count() << " steps, "
-         << std::fixed << std::setprecision(1) << wall() << " s wall)";
+      os << " (this run, from t = " << std::defaultfloat << first_time << " s; in all "
+         << sim.step_count() << " steps, " << std::fixed << std::setprecision(1) << wall()
+         << " s wall)";
     out->log(os.str());
     out->log(performance_report(sim, steps, first_step, run_wall, dir));
     out->flush_series();
     std::cerr << os.str() << "\n";
   } catch (const IoError& e) {
     if (tty) std::cerr << "\n";
-    const std::string msg = std::string(e.what()) + "; the run stopped (earlier outputs are intact)";
-    try { out->log(msg); } catch (const IoError&) {}  // the log may be what failed
+    const std::string msg =
+        std::string(e.what()) + "; the run stopped (earlier outputs are intact)";
+    try {
+      out->log(msg);
+    } catch (const IoError&) {
+    }  // the log may be what failed
     std::cerr << "sedsph: " << msg << "\n";
     return kIoFailure;
   } catch (const CaseError& e) {

@@ -1,16 +1,18 @@
 #include "io/atomic_file.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <fcntl.h>
 #include <filesystem>
-#include <unistd.h>
 
 namespace sedsph {
 
-AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp." + std::to_string(::getpid())) {
+AtomicFile::AtomicFile(std::string path)
+    : path_(std::move(path)), tmp_(path_ + ".tmp." + std::to_string(::getpid())) {
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw IoError("cannot write " + path_ + ": " + std::strerror(errno));
   buf_.reserve(1 << 16);
@@ -58,11 +60,20 @@ void AtomicFile::write(const char* data, std::size_t n) {
 
 void AtomicFile::commit() {
   flush();
-  if (::fsync(fd_) != 0) { const int e = errno; fail("cannot write " + path_, e); }
+  if (::fsync(fd_) != 0) {
+    const int e = errno;
+    fail("cannot write " + path_, e);
+  }
   const int fd = fd_;
   fd_ = -1;  // closed below whatever happens: fail() then only removes the temporary
-  if (::close(fd) != 0) { const int e = errno; fail("cannot write " + path_, e); }
-  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) { const int e = errno; fail("cannot rename " + tmp_ + " to " + path_, e); }
+  if (::close(fd) != 0) {
+    const int e = errno;
+    fail("cannot write " + path_, e);
+  }
+  if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    const int e = errno;
+    fail("cannot rename " + tmp_ + " to " + path_, e);
+  }
 }
 
 void write_file_atomic(const std::string& path, const std::string& contents) {

@@ -1,11 +1,12 @@
 #include "io/case_file.hpp"
 
+#include <toml++/toml.h>
+
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 namespace sedsph {
 
@@ -23,13 +24,27 @@ std::string where(const toml::node* n, const std::string& fallback_file) {
 std::string describe(const toml::node& n) {
   std::ostringstream os;
   switch (n.type()) {
-    case toml::node_type::string: os << "the string \"" << *n.value<std::string>() << "\""; break;
-    case toml::node_type::integer: os << *n.value<long long>(); break;
-    case toml::node_type::floating_point: os << *n.value<double>(); break;
-    case toml::node_type::boolean: os << (*n.value<bool>() ? "true" : "false"); break;
-    case toml::node_type::array: os << "an array"; break;
-    case toml::node_type::table: os << "a table"; break;
-    default: os << "a date/time"; break;
+    case toml::node_type::string:
+      os << "the string \"" << *n.value<std::string>() << "\"";
+      break;
+    case toml::node_type::integer:
+      os << *n.value<long long>();
+      break;
+    case toml::node_type::floating_point:
+      os << *n.value<double>();
+      break;
+    case toml::node_type::boolean:
+      os << (*n.value<bool>() ? "true" : "false");
+      break;
+    case toml::node_type::array:
+      os << "an array";
+      break;
+    case toml::node_type::table:
+      os << "a table";
+      break;
+    default:
+      os << "a date/time";
+      break;
   }
   return os.str();
 }
@@ -40,10 +55,13 @@ class Reader {
   Reader(const toml::table& t, std::string prefix, const std::string& file, const toml::node* self)
       : t_(t), prefix_(std::move(prefix)), file_(file), self_(self) {}
 
-  [[noreturn]] void fail(const toml::node* n, const std::string& key, const std::string& what) const {
+  [[noreturn]] void fail(const toml::node* n, const std::string& key,
+                         const std::string& what) const {
     throw CaseError(where(n ? n : self_, file_) + ": key '" + full(key) + "': " + what);
   }
-  std::string full(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  std::string full(const std::string& key) const {
+    return prefix_.empty() ? key : prefix_ + "." + key;
+  }
   const toml::node* node(const std::string& key) {
     used_.insert(key);
     return t_.get(key);
@@ -75,8 +93,9 @@ class Reader {
     if (!n->is_integer()) fail(n, key, "expected an integer, got " + describe(*n));
     const long long v = *n->value<long long>();
     if (v < lo || v > hi)
-      fail(n, key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                       "], got " + std::to_string(v));
+      fail(n, key,
+           "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+               std::to_string(v));
     return v;
   }
   bool boolean(const std::string& key, bool def) {
@@ -117,7 +136,9 @@ class Reader {
   }
   Vec as_vec(const toml::node* n, const std::string& key) const {
     const toml::array* a = n->as_array();
-    if (!a || a->size() != kDim) fail(n, key, "expected an array of " + std::to_string(kDim) + " numbers [x, z], got " + describe(*n));
+    if (!a || a->size() != kDim)
+      fail(n, key,
+           "expected an array of " + std::to_string(kDim) + " numbers [x, z], got " + describe(*n));
     Vec v;
     for (int k = 0; k < kDim; ++k) {
       const toml::node* e = a->get(k);
@@ -144,8 +165,8 @@ class Reader {
   std::set<std::string> used_;
 };
 
-const toml::table& subtable(Reader& root, const toml::table& top, const std::string& key, bool required,
-                            const toml::table& empty) {
+const toml::table& subtable(Reader& root, const toml::table& top, const std::string& key,
+                            bool required, const toml::table& empty) {
   const toml::node* n = root.node(key);
   if (!n) {
     if (required) root.fail(nullptr, key, "missing required table [" + key + "]");
@@ -179,13 +200,15 @@ void apply_override(toml::table& root, const std::string& item) {
   try {
     snippet = toml::parse("v = " + item.substr(eq + 1), std::string("--set ") + path);
   } catch (const toml::parse_error& e) {
-    throw CaseError("--set " + item + ": the value is not valid TOML: " + std::string(e.description()));
+    throw CaseError("--set " + item +
+                    ": the value is not valid TOML: " + std::string(e.description()));
   }
   toml::table* t = &root;
   std::string::size_type start = 0;
   for (;;) {
     const auto dot = path.find('.', start);
-    const std::string part = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    const std::string part =
+        path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
     if (dot == std::string::npos) {
       t->insert_or_assign(part, *snippet.get("v"));
       return;
@@ -198,12 +221,18 @@ void apply_override(toml::table& root, const std::string& item) {
     start = dot + 1;
     if (next->is_array()) {  // arrays of tables take an index: fluid.0.min=[...]
       const auto dot2 = path.find('.', start);
-      const std::string idx = path.substr(start, dot2 == std::string::npos ? std::string::npos : dot2 - start);
+      const std::string idx =
+          path.substr(start, dot2 == std::string::npos ? std::string::npos : dot2 - start);
       const toml::array& arr = *next->as_array();
       std::size_t k = 0;
-      try { k = std::stoul(idx); } catch (...) { k = arr.size(); }
+      try {
+        k = std::stoul(idx);
+      } catch (...) {
+        k = arr.size();
+      }
       if (k >= arr.size() || !arr.get(k)->is_table() || dot2 == std::string::npos)
-        throw CaseError("--set " + item + ": '" + part + "." + idx + "' is not one of the [[" + part + "]] tables (0-based)");
+        throw CaseError("--set " + item + ": '" + part + "." + idx + "' is not one of the [[" +
+                        part + "]] tables (0-based)");
       next = next->as_array()->get(k);
       start = dot2 + 1;
     }
@@ -235,8 +264,10 @@ Config build_config(const toml::table& top, const std::string& file) {
     cfg.output_interval = r.number("output_interval", std::nullopt, 0.0, 1e9, true);
     cfg.series_interval = r.number("series_interval", cfg.output_interval / 10, 0.0, 1e9, true);
     cfg.stop_kinetic_fraction = r.number("stop_kinetic_fraction", 0.0, 0.0, 1.0);
-    cfg.checkpoint_interval = r.number("checkpoint_interval", 10 * cfg.output_interval, 0.0, 1e9, true);
-    cfg.max_particles = static_cast<std::size_t>(r.integer("max_particles", 20'000'000, 1, 2'000'000'000));
+    cfg.checkpoint_interval =
+        r.number("checkpoint_interval", 10 * cfg.output_interval, 0.0, 1e9, true);
+    cfg.max_particles =
+        static_cast<std::size_t>(r.integer("max_particles", 20'000'000, 1, 2'000'000'000));
     r.finish();
   }
   {  // [domain]
@@ -245,7 +276,8 @@ Config build_config(const toml::table& top, const std::string& file) {
     cfg.domain.max = r.vec("max", std::nullopt);
     cfg.periodic_x = r.boolean("periodic_x", false);
     for (int k = 0; k < kDim; ++k)
-      if (!(cfg.domain.max[k] > cfg.domain.min[k])) r.fail(r.node("max"), "max", "expected max > min in every direction");
+      if (!(cfg.domain.max[k] > cfg.domain.min[k]))
+        r.fail(r.node("max"), "max", "expected max > min in every direction");
     r.finish();
   }
   {  // [physics]
@@ -258,59 +290,71 @@ Config build_config(const toml::table& top, const std::string& file) {
     Reader r(subtable(root, top, "numerics", true, empty), "numerics", file, top.get("numerics"));
     cfg.dx = r.number("dx", std::nullopt, 0.0, 1e6, true);
     cfg.h_factor = r.number("h_factor", 1.3, 0.9, 3.0);
-    cfg.kernel = r.choice<KernelType>("kernel", KernelType::CubicSpline,
-                                      {{"cubic_spline", KernelType::CubicSpline}, {"wendland_c2", KernelType::WendlandC2}});
+    cfg.kernel = r.choice<KernelType>(
+        "kernel", KernelType::CubicSpline,
+        {{"cubic_spline", KernelType::CubicSpline}, {"wendland_c2", KernelType::WendlandC2}});
     cfg.cfl = r.number("cfl", 0.2, 0.0, 1.0, true);
     cfg.sound_speed = r.number("sound_speed", 0.0, 0.0, 1e6);
     cfg.sound_coef = r.number("sound_coef", 10.0, 0.0, 1e3, true);
     cfg.h_swl = r.number("h_swl", 0.0, 0.0, 1e6);
-    cfg.continuity = r.choice<ContinuityForm>("continuity", ContinuityForm::Grenier,
-                                             {{"grenier", ContinuityForm::Grenier}, {"classic", ContinuityForm::Classic}});
+    cfg.continuity = r.choice<ContinuityForm>(
+        "continuity", ContinuityForm::Grenier,
+        {{"grenier", ContinuityForm::Grenier}, {"classic", ContinuityForm::Classic}});
     // Default resolved once the phases are known (below).
     pressure_given = r.has("pressure_gradient");
     if (pressure_given)
-      cfg.pressure_gradient = r.choice<PressureForm>("pressure_gradient", PressureForm::Symmetric,
-                                                     {{"grenier", PressureForm::Grenier}, {"symmetric", PressureForm::Symmetric}});
+      cfg.pressure_gradient = r.choice<PressureForm>(
+          "pressure_gradient", PressureForm::Symmetric,
+          {{"grenier", PressureForm::Grenier}, {"symmetric", PressureForm::Symmetric}});
     cfg.sps = r.boolean("sps", false);
-    cfg.sps_stress = r.choice<SpsStress>("sps_stress", SpsStress::Current,
-                                         {{"current", SpsStress::Current}, {"lagged", SpsStress::Lagged}});
+    cfg.sps_stress =
+        r.choice<SpsStress>("sps_stress", SpsStress::Current,
+                            {{"current", SpsStress::Current}, {"lagged", SpsStress::Lagged}});
     sps_stress_node = r.has("sps_stress") ? r.node("sps_stress") : nullptr;
-    cfg.velocity_gradient = r.choice<GradientTiming>("velocity_gradient", GradientTiming::Current,
-                                                     {{"current", GradientTiming::Current}, {"lagged", GradientTiming::Lagged}});
+    cfg.velocity_gradient = r.choice<GradientTiming>(
+        "velocity_gradient", GradientTiming::Current,
+        {{"current", GradientTiming::Current}, {"lagged", GradientTiming::Lagged}});
     gradient_node = r.has("velocity_gradient") ? r.node("velocity_gradient") : nullptr;
     cfg.artificial_alpha = r.number("artificial_viscosity", 0.0, 0.0, 10.0);
     cfg.diffusion = r.choice<DensityDiffusion>("density_diffusion", DensityDiffusion::None,
-        {{"none", DensityDiffusion::None}, {"molteni", DensityDiffusion::MolteniColagrossi},
-         {"fourtakas", DensityDiffusion::Fourtakas}});
+                                               {{"none", DensityDiffusion::None},
+                                                {"molteni", DensityDiffusion::MolteniColagrossi},
+                                                {"fourtakas", DensityDiffusion::Fourtakas}});
     cfg.diffusion_delta = r.number("density_diffusion_delta", 0.1, 0.0, 1.0);
     cfg.xsph = r.number("xsph", 0.0, 0.0, 1.0);
     cfg.shifting = r.number("shifting", 0.0, 0.0, 10.0);
     cfg.interface_k = r.number("interface_k", 0.08, 0.0, 1.0);
     cfg.hydrostatic_init = r.boolean("hydrostatic_init", true);
-    cfg.start_mass = r.choice<StartMass>("start_mass", StartMass::Rest,
-                                         {{"rest", StartMass::Rest}, {"compressed", StartMass::Compressed}});
+    cfg.start_mass =
+        r.choice<StartMass>("start_mass", StartMass::Rest,
+                            {{"rest", StartMass::Rest}, {"compressed", StartMass::Compressed}});
     cfg.gradient_correction = r.boolean("gradient_correction", false);
-    cfg.viscous_update = r.choice<ViscousUpdate>("viscous_update", ViscousUpdate::Explicit,
-                                                 {{"explicit", ViscousUpdate::Explicit}, {"implicit", ViscousUpdate::Implicit}});
+    cfg.viscous_update = r.choice<ViscousUpdate>(
+        "viscous_update", ViscousUpdate::Explicit,
+        {{"explicit", ViscousUpdate::Explicit}, {"implicit", ViscousUpdate::Implicit}});
     cfg.implicit_tolerance = r.number("implicit_tolerance", 1e-6, 1e-14, 1e-2);
     cfg.implicit_picard = static_cast<int>(r.integer("implicit_picard", 1, 0, 20));
     cfg.implicit_viscous_factor = r.number("implicit_viscous_factor", 8.0, 0.0, 1e6);
-    cfg.implicit_scope = r.choice<ImplicitScope>("implicit_scope", ImplicitScope::All,
-                                                 {{"all", ImplicitScope::All}, {"sediment", ImplicitScope::Sediment}});
+    cfg.implicit_scope = r.choice<ImplicitScope>(
+        "implicit_scope", ImplicitScope::All,
+        {{"all", ImplicitScope::All}, {"sediment", ImplicitScope::Sediment}});
     cfg.yield_term = r.choice<YieldTerm>("yield_term", YieldTerm::PairViscosity,
                                          {{"pair_viscosity", YieldTerm::PairViscosity},
                                           {"stress_divergence", YieldTerm::StressDivergence}});
     // The implicit update solves the laminar term only: a yield stress outside it would keep its
     // explicit stability bound while the implicit step lifts that bound.
-    if (cfg.yield_term == YieldTerm::StressDivergence && cfg.viscous_update == ViscousUpdate::Implicit)
+    if (cfg.yield_term == YieldTerm::StressDivergence &&
+        cfg.viscous_update == ViscousUpdate::Implicit)
       r.fail(r.node("yield_term"), "yield_term",
-             "\"stress_divergence\" needs numerics.viscous_update = \"explicit\" (the implicit update solves the laminar term only)");
+             "\"stress_divergence\" needs numerics.viscous_update = \"explicit\" (the implicit "
+             "update solves the laminar term only)");
     r.finish();
   }
   {  // [boundary]
     Reader r(subtable(root, top, "boundary", false, empty), "boundary", file, top.get("boundary"));
     cfg.boundary = r.choice<BoundaryMethod>("method", BoundaryMethod::Repulsive,
-                                            {{"repulsive", BoundaryMethod::Repulsive}, {"dynamic", BoundaryMethod::Dynamic},
+                                            {{"repulsive", BoundaryMethod::Repulsive},
+                                             {"dynamic", BoundaryMethod::Dynamic},
                                              {"extrapolated", BoundaryMethod::Extrapolated}});
     if (r.has("still_water_level")) cfg.swl = r.number("still_water_level", 0.0);
     cfg.still_depth = r.number("still_depth", 0.0, 0.0);
@@ -339,7 +383,8 @@ Config build_config(const toml::table& top, const std::string& file) {
     Reader r(*t, "phase", file, t);
     PhaseConfig p;
     p.name = r.string("name", std::nullopt);
-    if (phase_index.count(p.name)) r.fail(r.node("name"), "name", "phase \"" + p.name + "\" is defined twice");
+    if (phase_index.count(p.name))
+      r.fail(r.node("name"), "name", "phase \"" + p.name + "\" is defined twice");
     p.rheology = r.choice<Rheology>("rheology", Rheology::Newtonian,
                                     {{"newtonian", Rheology::Newtonian}, {"hbp", Rheology::HBP}});
     p.rho0 = r.number("rho0", std::nullopt, 0.0, 1e5, true);
@@ -353,7 +398,8 @@ Config build_config(const toml::table& top, const std::string& file) {
       p.tau_y = r.number("yield_stress", 0.0, 0.0, 1e9);
       p.shear_rate_min = r.number("shear_rate_min", 1e-6, 0.0, 1e6, true);
       p.eta_max = r.number("eta_max", 1e30, 0.0, 1e30, true);
-      p.yield_pressure = r.choice<YieldPressure>("yield_pressure", YieldPressure::MinusBackground,
+      p.yield_pressure = r.choice<YieldPressure>(
+          "yield_pressure", YieldPressure::MinusBackground,
           {{"effective", YieldPressure::MinusBackground}, {"total", YieldPressure::Total}});
       p.frozen = r.boolean("frozen", false);
     }
@@ -361,28 +407,36 @@ Config build_config(const toml::table& top, const std::string& file) {
     phase_index[p.name] = static_cast<int>(cfg.phases.size());
     cfg.phases.push_back(p);
   }
-  if (cfg.phases.empty()) root.fail(nullptr, "phase", "missing: at least one [[phase]] table is required");
+  if (cfg.phases.empty())
+    root.fail(nullptr, "phase", "missing: at least one [[phase]] table is required");
   if (!pressure_given) {
     // Grenier's pressure term, the partner of his continuity form, where phases of different
     // density meet; the paper's printed P-10 (symmetric) otherwise (docs/VALIDATION.md).
     bool density_jump = false;
     for (const auto& ph : cfg.phases) density_jump |= ph.rho0 != cfg.phases.front().rho0;
-    cfg.pressure_gradient = cfg.continuity == ContinuityForm::Grenier && density_jump ? PressureForm::Grenier
-                                                                                     : PressureForm::Symmetric;
+    cfg.pressure_gradient = cfg.continuity == ContinuityForm::Grenier && density_jump
+                                ? PressureForm::Grenier
+                                : PressureForm::Symmetric;
   }
   if (cfg.phases.size() > 250) root.fail(top.get("phase"), "phase", "at most 250 phases");
   bool any_sediment = false;
   for (const auto& ph : cfg.phases) any_sediment |= ph.is_sediment();
   if (cfg.sps_stress == SpsStress::Lagged && any_sediment)
-    throw CaseError(where(sps_stress_node, file) + ": key 'numerics.sps_stress': \"lagged\" is for water-only cases "
-                    "(with a sediment phase, numerics.velocity_gradient = \"lagged\" lags the whole rheology); use \"current\"");
+    throw CaseError(where(sps_stress_node, file) +
+                    ": key 'numerics.sps_stress': \"lagged\" is for water-only cases "
+                    "(with a sediment phase, numerics.velocity_gradient = \"lagged\" lags the "
+                    "whole rheology); use \"current\"");
   if (cfg.velocity_gradient == GradientTiming::Lagged && any_sediment) {
     // The force pass sums only the gradient's symmetric part and the concentration's kernel sums.
     auto fail = [&](const std::string& why) {
-      throw CaseError(where(gradient_node, file) + ": key 'numerics.velocity_gradient': \"lagged\" with a sediment phase " + why);
+      throw CaseError(where(gradient_node, file) +
+                      ": key 'numerics.velocity_gradient': \"lagged\" with a sediment phase " +
+                      why);
     };
-    if (cfg.gradient_correction) fail("needs numerics.gradient_correction = false (the force pass sums no moment)");
-    if (cfg.yield_term == YieldTerm::StressDivergence) fail("needs numerics.yield_term = \"pair_viscosity\"");
+    if (cfg.gradient_correction)
+      fail("needs numerics.gradient_correction = false (the force pass sums no moment)");
+    if (cfg.yield_term == YieldTerm::StressDivergence)
+      fail("needs numerics.yield_term = \"pair_viscosity\"");
     if (cfg.viscous_update == ViscousUpdate::Implicit && cfg.implicit_picard > 0)
       fail("needs numerics.implicit_picard = 0 (a re-evaluation would need the current gradient)");
   }
@@ -392,28 +446,33 @@ Config build_config(const toml::table& top, const std::string& file) {
     BlockConfig b;
     b.line = r.line();
     b.phase = r.string("phase", std::nullopt);
-    if (!phase_index.count(b.phase)) r.fail(r.node("phase"), "phase", "no [[phase]] is named \"" + b.phase + "\"");
+    if (!phase_index.count(b.phase))
+      r.fail(r.node("phase"), "phase", "no [[phase]] is named \"" + b.phase + "\"");
     b.phase_index = phase_index[b.phase];
     b.min = r.vec("min", std::nullopt);
     b.max = r.vec("max", std::nullopt);
     b.velocity = r.vec("velocity", Vec{});
     for (int k = 0; k < kDim; ++k)
       if (!(b.max[k] - b.min[k] >= cfg.dx))
-        r.fail(r.node("max"), "max", "expected a block at least dx wide in every direction (max - min >= dx)");
+        r.fail(r.node("max"), "max",
+               "expected a block at least dx wide in every direction (max - min >= dx)");
     if (!cfg.domain.contains(b.min) || !cfg.domain.contains(b.max))
       r.fail(r.node("min"), "min", "the block lies (partly) outside the [domain] box");
     r.finish();
     cfg.blocks.push_back(b);
   }
-  if (cfg.blocks.empty()) root.fail(nullptr, "fluid", "missing: at least one [[fluid]] block is required");
+  if (cfg.blocks.empty())
+    root.fail(nullptr, "fluid", "missing: at least one [[fluid]] block is required");
   for (std::size_t a = 0; a < cfg.blocks.size(); ++a)
     for (std::size_t b = a + 1; b < cfg.blocks.size(); ++b) {
       const auto &A = cfg.blocks[a], &B = cfg.blocks[b];
       bool overlap = true;
       for (int k = 0; k < kDim; ++k)
-        overlap = overlap && (std::min(A.max[k], B.max[k]) - std::max(A.min[k], B.min[k]) > 0.5 * cfg.dx);
+        overlap =
+            overlap && (std::min(A.max[k], B.max[k]) - std::max(A.min[k], B.min[k]) > 0.5 * cfg.dx);
       if (overlap)
-        throw CaseError(file + ":" + std::to_string(B.line) + ": key 'fluid': this block overlaps the block of line " +
+        throw CaseError(file + ":" + std::to_string(B.line) +
+                        ": key 'fluid': this block overlaps the block of line " +
                         std::to_string(A.line) + " (blocks must not share particles)");
     }
 
@@ -424,12 +483,15 @@ Config build_config(const toml::table& top, const std::string& file) {
     const toml::node* pn = r.node("points");
     if (!pn) r.fail(nullptr, "points", "missing required key (expected an array of [x, z] points)");
     const toml::array* pa = pn->as_array();
-    if (!pa || pa->size() < 2) r.fail(pn, "points", "expected an array of at least two [x, z] points");
+    if (!pa || pa->size() < 2)
+      r.fail(pn, "points", "expected an array of at least two [x, z] points");
     for (const auto& e : *pa) w.points.push_back(r.as_vec(&e, "points"));
     for (std::size_t k = 0; k + 1 < w.points.size(); ++k)
-      if (norm(w.points[k + 1] - w.points[k]) <= 0) r.fail(pn, "points", "two consecutive points coincide");
+      if (norm(w.points[k + 1] - w.points[k]) <= 0)
+        r.fail(pn, "points", "two consecutive points coincide");
     for (const auto& p : w.points)
-      if (!cfg.domain.contains(p)) r.fail(pn, "points", "a wall point lies outside the [domain] box");
+      if (!cfg.domain.contains(p))
+        r.fail(pn, "points", "a wall point lies outside the [domain] box");
     w.closed = r.boolean("closed", false);
     w.layers = static_cast<int>(r.integer("layers", 1, 1, 10));
     w.spacing = r.number("spacing", cfg.dx, 0.0, 1e6, true);
@@ -445,12 +507,15 @@ Config build_config(const toml::table& top, const std::string& file) {
 
   // Cross-key checks.
   if (cfg.periodic_x && (cfg.domain.max[0] - cfg.domain.min[0]) < 3 * cfg.support())
-    throw CaseError(file + ": key 'domain.periodic_x': the domain must be at least 3 kernel supports (6h) wide");
+    throw CaseError(
+        file +
+        ": key 'domain.periodic_x': the domain must be at least 3 kernel supports (6h) wide");
   const std::size_t n = estimate_particles(cfg);
   if (n > cfg.max_particles)
-    throw CaseError(file + ": key 'numerics.dx': the case would create about " + std::to_string(n) +
-                    " particles, more than run.max_particles = " + std::to_string(cfg.max_particles) +
-                    " (about " + std::to_string(n / 1'000'000 * 500) + " MB); raise dx or max_particles");
+    throw CaseError(
+        file + ": key 'numerics.dx': the case would create about " + std::to_string(n) +
+        " particles, more than run.max_particles = " + std::to_string(cfg.max_particles) +
+        " (about " + std::to_string(n / 1'000'000 * 500) + " MB); raise dx or max_particles");
   return cfg;
 }
 
@@ -463,17 +528,19 @@ std::size_t estimate_particles(const Config& cfg) {
     for (int k = 0; k < kDim; ++k) cells *= std::floor((b.max[k] - b.min[k]) / cfg.dx + 1e-9);
     n += cells;
   }
-  for (const auto& w : cfg.walls) n += (polyline_length(w.points, w.closed) / w.spacing + 2) * w.layers;
+  for (const auto& w : cfg.walls)
+    n += (polyline_length(w.points, w.closed) / w.spacing + 2) * w.layers;
   return n > 4e18 ? static_cast<std::size_t>(4e18) : static_cast<std::size_t>(n);
 }
 
-Config parse_case(const std::string& text, const std::string& source_name, const std::vector<std::string>& overrides) {
+Config parse_case(const std::string& text, const std::string& source_name,
+                  const std::vector<std::string>& overrides) {
   toml::table top;
   try {
     top = toml::parse(text, source_name);
   } catch (const toml::parse_error& e) {
-    throw CaseError(source_name + ":" + std::to_string(e.source().begin.line) + ": TOML syntax error: " +
-                    std::string(e.description()));
+    throw CaseError(source_name + ":" + std::to_string(e.source().begin.line) +
+                    ": TOML syntax error: " + std::string(e.description()));
   }
   for (const auto& o : overrides) apply_override(top, o);
   return build_config(top, source_name);
@@ -488,56 +555,90 @@ Config load_case(const std::string& path, const std::vector<std::string>& overri
 }
 
 std::string to_toml(const Config& c) {
-  auto vec = [](const Vec& v) { toml::array a; for (int k = 0; k < kDim; ++k) a.push_back(v[k]); return a; };
+  auto vec = [](const Vec& v) {
+    toml::array a;
+    for (int k = 0; k < kDim; ++k) a.push_back(v[k]);
+    return a;
+  };
   toml::table t;
-  t.insert("run", toml::table{{"name", c.name}, {"end_time", c.end_time}, {"output_interval", c.output_interval},
-                               {"series_interval", c.series_interval},
-                               {"stop_kinetic_fraction", c.stop_kinetic_fraction},
-                               {"checkpoint_interval", c.checkpoint_interval},
-                               {"max_particles", static_cast<long long>(c.max_particles)}});
-  t.insert("domain", toml::table{{"min", vec(c.domain.min)}, {"max", vec(c.domain.max)}, {"periodic_x", c.periodic_x}});
+  t.insert("run", toml::table{{"name", c.name},
+                              {"end_time", c.end_time},
+                              {"output_interval", c.output_interval},
+                              {"series_interval", c.series_interval},
+                              {"stop_kinetic_fraction", c.stop_kinetic_fraction},
+                              {"checkpoint_interval", c.checkpoint_interval},
+                              {"max_particles", static_cast<long long>(c.max_particles)}});
+  t.insert("domain", toml::table{{"min", vec(c.domain.min)},
+                                 {"max", vec(c.domain.max)},
+                                 {"periodic_x", c.periodic_x}});
   t.insert("physics", toml::table{{"gravity", vec(c.gravity)}, {"body_force", vec(c.body_force)}});
-  const char* diff = c.diffusion == DensityDiffusion::None ? "none"
-                     : c.diffusion == DensityDiffusion::MolteniColagrossi ? "molteni" : "fourtakas";
-  t.insert("numerics", toml::table{{"dx", c.dx}, {"h_factor", c.h_factor}, {"kernel", to_string(c.kernel)},
-                                    {"cfl", c.cfl}, {"sound_speed", c.sound_speed}, {"sound_coef", c.sound_coef},
-                                    {"h_swl", c.h_swl},
-                                    {"continuity", c.continuity == ContinuityForm::Grenier ? "grenier" : "classic"},
-                                    {"pressure_gradient", c.pressure_gradient == PressureForm::Grenier ? "grenier" : "symmetric"},
-                                    {"sps", c.sps}, {"sps_stress", c.sps_stress == SpsStress::Lagged ? "lagged" : "current"},
-                                    {"velocity_gradient", c.velocity_gradient == GradientTiming::Lagged ? "lagged" : "current"},
-                                    {"artificial_viscosity", c.artificial_alpha},
-                                    {"density_diffusion", diff}, {"density_diffusion_delta", c.diffusion_delta},
-                                    {"xsph", c.xsph}, {"shifting", c.shifting}, {"interface_k", c.interface_k},
-                                    {"hydrostatic_init", c.hydrostatic_init},
-                                    {"start_mass", c.start_mass == StartMass::Compressed ? "compressed" : "rest"},
-                                    {"gradient_correction", c.gradient_correction},
-                                    {"viscous_update", c.viscous_update == ViscousUpdate::Implicit ? "implicit" : "explicit"},
-                                    {"implicit_tolerance", c.implicit_tolerance},
-                                    {"implicit_picard", c.implicit_picard},
-                                    {"implicit_viscous_factor", c.implicit_viscous_factor},
-                                    {"implicit_scope", c.implicit_scope == ImplicitScope::Sediment ? "sediment" : "all"},
-                                    {"yield_term", c.yield_term == YieldTerm::StressDivergence ? "stress_divergence" : "pair_viscosity"}});
+  const char* diff = c.diffusion == DensityDiffusion::None                ? "none"
+                     : c.diffusion == DensityDiffusion::MolteniColagrossi ? "molteni"
+                                                                          : "fourtakas";
+  t.insert(
+      "numerics",
+      toml::table{
+          {"dx", c.dx},
+          {"h_factor", c.h_factor},
+          {"kernel", to_string(c.kernel)},
+          {"cfl", c.cfl},
+          {"sound_speed", c.sound_speed},
+          {"sound_coef", c.sound_coef},
+          {"h_swl", c.h_swl},
+          {"continuity", c.continuity == ContinuityForm::Grenier ? "grenier" : "classic"},
+          {"pressure_gradient",
+           c.pressure_gradient == PressureForm::Grenier ? "grenier" : "symmetric"},
+          {"sps", c.sps},
+          {"sps_stress", c.sps_stress == SpsStress::Lagged ? "lagged" : "current"},
+          {"velocity_gradient",
+           c.velocity_gradient == GradientTiming::Lagged ? "lagged" : "current"},
+          {"artificial_viscosity", c.artificial_alpha},
+          {"density_diffusion", diff},
+          {"density_diffusion_delta", c.diffusion_delta},
+          {"xsph", c.xsph},
+          {"shifting", c.shifting},
+          {"interface_k", c.interface_k},
+          {"hydrostatic_init", c.hydrostatic_init},
+          {"start_mass", c.start_mass == StartMass::Compressed ? "compressed" : "rest"},
+          {"gradient_correction", c.gradient_correction},
+          {"viscous_update", c.viscous_update == ViscousUpdate::Implicit ? "implicit" : "explicit"},
+          {"implicit_tolerance", c.implicit_tolerance},
+          {"implicit_picard", c.implicit_picard},
+          {"implicit_viscous_factor", c.implicit_viscous_factor},
+          {"implicit_scope", c.implicit_scope == ImplicitScope::Sediment ? "sediment" : "all"},
+          {"yield_term",
+           c.yield_term == YieldTerm::StressDivergence ? "stress_divergence" : "pair_viscosity"}});
   const char* method = c.boundary == BoundaryMethod::Repulsive ? "repulsive"
-                       : c.boundary == BoundaryMethod::Dynamic ? "dynamic" : "extrapolated";
+                       : c.boundary == BoundaryMethod::Dynamic ? "dynamic"
+                                                               : "extrapolated";
   toml::table b{{"method", method},
-                {"still_depth", c.still_depth}, {"refined_coefficient", c.refined_a},
-                {"epsilon_u_factor", c.epsilon_u_factor}, {"no_slip", c.no_slip},
+                {"still_depth", c.still_depth},
+                {"refined_coefficient", c.refined_a},
+                {"epsilon_u_factor", c.epsilon_u_factor},
+                {"no_slip", c.no_slip},
                 {"wall_shear", c.wall_shear}};
   if (!std::isnan(c.swl)) b.insert("still_water_level", c.swl);
   t.insert("boundary", b);
-  t.insert("checks", toml::table{{"dt_min", c.dt_min}, {"density_band", c.density_band},
-                                  {"max_escape_fraction", c.max_escape_fraction}});
+  t.insert("checks", toml::table{{"dt_min", c.dt_min},
+                                 {"density_band", c.density_band},
+                                 {"max_escape_fraction", c.max_escape_fraction}});
   t.insert("analysis", toml::table{{"front_min_neighbours", c.front_threshold_neighbours},
-                                    {"bed_speed_threshold", c.bed_speed_threshold}});
+                                   {"bed_speed_threshold", c.bed_speed_threshold}});
   toml::array phases;
   for (const auto& p : c.phases) {
-    toml::table pt{{"name", p.name}, {"rheology", p.rheology == Rheology::HBP ? "hbp" : "newtonian"},
-                   {"rho0", p.rho0}, {"nu", p.nu}};
+    toml::table pt{{"name", p.name},
+                   {"rheology", p.rheology == Rheology::HBP ? "hbp" : "newtonian"},
+                   {"rho0", p.rho0},
+                   {"nu", p.nu}};
     if (p.rheology == Rheology::HBP) {
-      pt.insert("mu0", p.mu0); pt.insert("n", p.n); pt.insert("m", p.m);
-      pt.insert("friction_angle", p.phi_deg); pt.insert("cohesion", p.cohesion); pt.insert("yield_stress", p.tau_y);
-      pt.insert("shear_rate_min", p.shear_rate_min); pt.insert("eta_max", p.eta_max);
+      pt.insert("mu0", p.mu0);
+      pt.insert("n", p.n);
+      pt.insert("m", p.m);
+      pt.insert("friction_angle", p.phi_deg);
+      pt.insert("cohesion", p.cohesion);
+      pt.insert("yield_stress", p.tau_y);
+      pt.insert("shear_rate_min", p.shear_rate_min);
+      pt.insert("eta_max", p.eta_max);
       pt.insert("yield_pressure", p.yield_pressure == YieldPressure::Total ? "total" : "effective");
       pt.insert("frozen", p.frozen);
     }
@@ -546,20 +647,26 @@ std::string to_toml(const Config& c) {
   t.insert("phase", phases);
   toml::array blocks;
   for (const auto& bl : c.blocks)
-    blocks.push_back(toml::table{{"phase", bl.phase}, {"min", vec(bl.min)}, {"max", vec(bl.max)}, {"velocity", vec(bl.velocity)}});
+    blocks.push_back(toml::table{{"phase", bl.phase},
+                                 {"min", vec(bl.min)},
+                                 {"max", vec(bl.max)},
+                                 {"velocity", vec(bl.velocity)}});
   t.insert("fluid", blocks);
   toml::array walls;
   for (const auto& w : c.walls) {
     toml::array pts;
     for (const auto& p : w.points) pts.push_back(vec(p));
-    toml::table wt{{"points", pts}, {"closed", w.closed}, {"layers", w.layers}, {"spacing", w.spacing},
-                   {"velocity", vec(w.velocity)}, {"start_time", w.start_time}, {"no_slip", w.no_slip}};
+    toml::table wt{
+        {"points", pts},        {"closed", w.closed},          {"layers", w.layers},
+        {"spacing", w.spacing}, {"velocity", vec(w.velocity)}, {"start_time", w.start_time},
+        {"no_slip", w.no_slip}};
     if (std::isfinite(w.stop_time)) wt.insert("stop_time", w.stop_time);
     walls.push_back(wt);
   }
   t.insert("wall", walls);
   std::ostringstream os;
-  os << "# Resolved configuration written by sedsph " SEDSPH_VERSION " (every default applied)\n" << t << "\n";
+  os << "# Resolved configuration written by sedsph " SEDSPH_VERSION " (every default applied)\n"
+     << t << "\n";
   return os.str();
 }
 

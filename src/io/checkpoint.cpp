@@ -60,7 +60,8 @@ struct StringSink {
 
 class Reader {
  public:
-  Reader(const std::string& b, std::size_t end, const std::string& path) : b_(b), end_(end), path_(path) {}
+  Reader(const std::string& b, std::size_t end, const std::string& path)
+      : b_(b), end_(end), path_(path) {}
   template <class T>
   T pod() {
     need(sizeof(T));
@@ -72,7 +73,8 @@ class Reader {
   template <class T>
   void vec(std::vector<T>& v, std::uint64_t expected) {
     const auto n = pod<std::uint64_t>();
-    if (n != expected) fail("field length " + std::to_string(n) + " != particle count " + std::to_string(expected));
+    if (n != expected)
+      fail("field length " + std::to_string(n) + " != particle count " + std::to_string(expected));
     need(n * sizeof(T));
     v.resize(n);
     std::memcpy(v.data(), b_.data() + at_, n * sizeof(T));
@@ -101,12 +103,15 @@ class Reader {
 
 }  // namespace
 
-std::uint64_t fnv1a64(const char* data, std::size_t n) { return fnv1a64_update(kFnvOffset, data, n); }
+std::uint64_t fnv1a64(const char* data, std::size_t n) {
+  return fnv1a64_update(kFnvOffset, data, n);
+}
 
 namespace {
 // The flags of the optional state fields (format 3: the first two; 4: all five), written before
 // the fields.
-constexpr std::uint8_t kLaggedSps = 1, kBackground = 2, kWallGeometry = 4, kLaggedRheology = 8, kViscousGuess = 16;
+constexpr std::uint8_t kLaggedSps = 1, kBackground = 2, kWallGeometry = 4, kLaggedRheology = 8,
+                       kViscousGuess = 16;
 
 template <class Sink>
 void write_checkpoint_to(Sink& out, const Particles& particles, const RunState& s) {
@@ -114,15 +119,27 @@ void write_checkpoint_to(Sink& out, const Particles& particles, const RunState& 
   w.raw(kMagic, sizeof kMagic);
   w.template pod<std::uint32_t>(kCheckpointVersion);
   w.template pod<std::uint32_t>(kDim);
-  w.pod(s.time); w.pod(s.dt); w.template pod<std::int64_t>(s.step); w.pod(s.escaped); w.pod(s.initial_fluid);
+  w.pod(s.time);
+  w.pod(s.dt);
+  w.template pod<std::int64_t>(s.step);
+  w.pod(s.escaped);
+  w.pod(s.initial_fluid);
   w.pod(s.dt_limit);
-  w.pod(s.ke_peak); w.pod(s.next_frame); w.pod(s.next_row); w.pod(s.next_checkpoint); w.pod(s.wall_seconds);
+  w.pod(s.ke_peak);
+  w.pod(s.next_frame);
+  w.pod(s.next_row);
+  w.pod(s.next_checkpoint);
+  w.pod(s.wall_seconds);
   w.pod(s.series_rows);
   w.template pod<std::uint64_t>(s.frames.size());
-  for (const auto& f : s.frames) { w.pod(f.time); w.str(f.file); }
+  for (const auto& f : s.frames) {
+    w.pod(f.time);
+    w.str(f.file);
+  }
   w.str(s.config_fingerprint);
   w.template pod<std::uint64_t>(particles.size());
-  w.template pod<std::uint8_t>((particles.lagged_sps ? kLaggedSps : 0) | (particles.background ? kBackground : 0) |
+  w.template pod<std::uint8_t>((particles.lagged_sps ? kLaggedSps : 0) |
+                               (particles.background ? kBackground : 0) |
                                (particles.wall_geometry ? kWallGeometry : 0) |
                                (particles.lagged_rheology ? kLaggedRheology : 0) |
                                (particles.viscous_guess ? kViscousGuess : 0));
@@ -150,7 +167,8 @@ Checkpoint parse_checkpoint(const std::string& b, const std::string& path) {
   const std::size_t body = b.size() - sizeof(std::uint64_t);
   std::uint64_t stored;
   std::memcpy(&stored, b.data() + body, sizeof stored);
-  if (fnv1a64(b.data(), body) != stored) throw CheckpointError(path + ": checkpoint checksum mismatch (corrupt file)");
+  if (fnv1a64(b.data(), body) != stored)
+    throw CheckpointError(path + ": checkpoint checksum mismatch (corrupt file)");
   Reader r(b, body, path);
   for (std::size_t i = 0; i < sizeof kMagic; ++i) (void)r.pod<char>();
   const auto version = r.pod<std::uint32_t>();
@@ -160,10 +178,17 @@ Checkpoint parse_checkpoint(const std::string& b, const std::string& path) {
   if (r.pod<std::uint32_t>() != kDim) r.fail("written by a build with another dimension");
   Checkpoint c;
   RunState& s = c.state;
-  s.time = r.pod<double>(); s.dt = r.pod<double>(); s.step = r.pod<std::int64_t>();
-  s.escaped = r.pod<std::uint64_t>(); s.initial_fluid = r.pod<std::uint64_t>(); s.dt_limit = r.pod<std::uint32_t>();
-  s.ke_peak = r.pod<double>(); s.next_frame = r.pod<double>(); s.next_row = r.pod<double>();
-  s.next_checkpoint = r.pod<double>(); s.wall_seconds = r.pod<double>();
+  s.time = r.pod<double>();
+  s.dt = r.pod<double>();
+  s.step = r.pod<std::int64_t>();
+  s.escaped = r.pod<std::uint64_t>();
+  s.initial_fluid = r.pod<std::uint64_t>();
+  s.dt_limit = r.pod<std::uint32_t>();
+  s.ke_peak = r.pod<double>();
+  s.next_frame = r.pod<double>();
+  s.next_row = r.pod<double>();
+  s.next_checkpoint = r.pod<double>();
+  s.wall_seconds = r.pod<double>();
   s.series_rows = r.pod<std::uint64_t>();
   const auto nframes = r.pod<std::uint64_t>();
   if (nframes > body) r.fail("frame count out of range");
@@ -175,7 +200,9 @@ Checkpoint parse_checkpoint(const std::string& b, const std::string& path) {
   const auto n = r.pod<std::uint64_t>();
   if (n > body) r.fail("particle count out of range");
   const auto optional = r.pod<std::uint8_t>();  // which optional state fields follow
-  const std::uint8_t known = version == 3 ? (kLaggedSps | kBackground) : (kLaggedSps | kBackground | kWallGeometry | kLaggedRheology | kViscousGuess);
+  const std::uint8_t known =
+      version == 3 ? (kLaggedSps | kBackground)
+                   : (kLaggedSps | kBackground | kWallGeometry | kLaggedRheology | kViscousGuess);
   if (optional & ~known) r.fail("bad optional-field flags");
   c.particles.lagged_sps = (optional & kLaggedSps) != 0;
   c.particles.background = (optional & kBackground) != 0;
@@ -194,7 +221,8 @@ Checkpoint read_checkpoint(const std::string& path) {
   if (!in) throw CheckpointError("cannot read checkpoint " + path);
   std::string b(static_cast<std::size_t>(in.tellg()), '\0');  // read in place: one copy of the file
   in.seekg(0);
-  if (!in.read(b.data(), static_cast<std::streamsize>(b.size()))) throw CheckpointError("cannot read checkpoint " + path);
+  if (!in.read(b.data(), static_cast<std::streamsize>(b.size())))
+    throw CheckpointError("cannot read checkpoint " + path);
   return parse_checkpoint(b, path);
 }
 

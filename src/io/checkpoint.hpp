@@ -29,9 +29,9 @@ struct RunState {
   std::uint32_t dt_limit = 0;
   // driver: output schedule and bookkeeping
   double ke_peak = 0, next_frame = 0, next_row = 0, next_checkpoint = 0, wall_seconds = 0;
-  std::uint64_t series_rows = 0;     // data rows of series.csv written up to this state
-  std::vector<PvdEntry> frames;      // frames written up to this state
-  std::string config_fingerprint;    // resolved configuration, run-schedule keys normalised
+  std::uint64_t series_rows = 0;   // data rows of series.csv written up to this state
+  std::vector<PvdEntry> frames;    // frames written up to this state
+  std::string config_fingerprint;  // resolved configuration, run-schedule keys normalised
 };
 
 struct Checkpoint {

@@ -40,19 +40,19 @@ enum class StartMass { Rest, Compressed };  // m = rho0 dx^dim (MODEL.md §1), o
 struct PhaseConfig {
   std::string name;
   Rheology rheology = Rheology::Newtonian;
-  double rho0 = 1000.0;         // kg/m^3
-  double nu = 1e-6;             // m^2/s, Newtonian kinematic viscosity (and HBP's pair with water)
+  double rho0 = 1000.0;  // kg/m^3
+  double nu = 1e-6;      // m^2/s, Newtonian kinematic viscosity (and HBP's pair with water)
   // HBP (MODEL.md §5)
-  double mu0 = 0.0;             // Pa s^n, consistency
-  double n = 1.0;               // flow index
-  double m = 100.0;             // s, Papanastasiou growth parameter
-  double phi_deg = 0.0;         // internal friction angle
-  double cohesion = 0.0;        // Pa
-  double tau_y = 0.0;           // Pa, constant yield stress added to Mohr-Coulomb (Bingham tests)
-  double shear_rate_min = 1e-6; // 1/s, floor on |gamma_dot|
-  double eta_max = 1e30;        // Pa s, viscosity cap
+  double mu0 = 0.0;              // Pa s^n, consistency
+  double n = 1.0;                // flow index
+  double m = 100.0;              // s, Papanastasiou growth parameter
+  double phi_deg = 0.0;          // internal friction angle
+  double cohesion = 0.0;         // Pa
+  double tau_y = 0.0;            // Pa, constant yield stress added to Mohr-Coulomb (Bingham tests)
+  double shear_rate_min = 1e-6;  // 1/s, floor on |gamma_dot|
+  double eta_max = 1e30;         // Pa s, viscosity cap
   YieldPressure yield_pressure = YieldPressure::MinusBackground;
-  bool frozen = false;          // rigid phase (fixed-bed limit)
+  bool frozen = false;  // rigid phase (fixed-bed limit)
   bool is_sediment() const { return rheology == Rheology::HBP; }
 };
 
@@ -66,12 +66,12 @@ struct BlockConfig {
 struct WallConfig {
   std::vector<Vec> points;
   int layers = 1;
-  double spacing = 0;           // 0 -> dx
-  Vec velocity;                 // prescribed velocity of a moving wall (gate)
+  double spacing = 0;  // 0 -> dx
+  Vec velocity;        // prescribed velocity of a moving wall (gate)
   double start_time = 0, stop_time = std::numeric_limits<double>::infinity();
   bool moving = false;
   bool closed = false;
-  bool no_slip = true;          // in the viscous sum (a gate is usually frictionless: false)
+  bool no_slip = true;  // in the viscous sum (a gate is usually frictionless: false)
   int line = 0;
 };
 
@@ -81,23 +81,25 @@ struct Config {
   // [run]
   double end_time = 1.0, output_interval = 0.1, series_interval = 0;  // 0 -> output_interval/10
   double stop_kinetic_fraction = 0;  // stop when KE < this x its peak (0 -> off)
-  double checkpoint_interval = 1.0;  // s simulated between checkpoints (case default 10 x output_interval)
+  double checkpoint_interval =
+      1.0;  // s simulated between checkpoints (case default 10 x output_interval)
   std::size_t max_particles = 20'000'000;
   // [domain]
   Box domain{};
   bool periodic_x = false;
   // [physics]
   Vec gravity{{0.0, -9.81}};
-  Vec body_force{};             // extra acceleration on fluid particles (m/s^2)
+  Vec body_force{};  // extra acceleration on fluid particles (m/s^2)
   // [numerics]
   double dx = 0.01, h_factor = 1.3;
   KernelType kernel = KernelType::CubicSpline;
   double cfl = 0.2;
-  double sound_speed = 0;       // m/s; 0 -> sound_coef*sqrt(g*h_swl)
+  double sound_speed = 0;  // m/s; 0 -> sound_coef*sqrt(g*h_swl)
   double sound_coef = 10;
-  double h_swl = 0;             // m; 0 -> tallest fluid block
+  double h_swl = 0;  // m; 0 -> tallest fluid block
   ContinuityForm continuity = ContinuityForm::Grenier;
-  PressureForm pressure_gradient = PressureForm::Symmetric;  // case default: Grenier at a density jump
+  PressureForm pressure_gradient =
+      PressureForm::Symmetric;  // case default: Grenier at a density jump
   bool sps = false;
   SpsStress sps_stress = SpsStress::Current;
   GradientTiming velocity_gradient = GradientTiming::Current;
@@ -105,28 +107,31 @@ struct Config {
   double artificial_alpha = 0;  // Monaghan artificial viscosity; 0 -> off
   DensityDiffusion diffusion = DensityDiffusion::None;
   double diffusion_delta = 0.1;
-  double xsph = 0;              // XSPH epsilon; 0 -> off
-  double shifting = 0;          // particle shifting coefficient A (Lind et al. 2012); 0 -> off
-  double interface_k = 0.08;    // R_ij (P-11)
+  double xsph = 0;            // XSPH epsilon; 0 -> off
+  double shifting = 0;        // particle shifting coefficient A (Lind et al. 2012); 0 -> off
+  double interface_k = 0.08;  // R_ij (P-11)
   bool hydrostatic_init = true;
   StartMass start_mass = StartMass::Rest;  // with the hydrostatic start: rho0 dx^dim or rho dx^dim
-  bool gradient_correction = false;  // renormalised velocity gradient (Bonet & Lok 1999)
-  ViscousUpdate viscous_update = ViscousUpdate::Explicit;  // implicit: backward-Euler laminar term, no viscous dt bound
+  bool gradient_correction = false;        // renormalised velocity gradient (Bonet & Lok 1999)
+  ViscousUpdate viscous_update =
+      ViscousUpdate::Explicit;       // implicit: backward-Euler laminar term, no viscous dt bound
   double implicit_tolerance = 1e-6;  // relative residual of the implicit viscous solve
   int implicit_picard = 1;           // re-evaluations of the viscosity from the solved velocities
-  double implicit_viscous_factor = 8;  // implicit: dt <= this x the explicit viscous bound (0 -> no bound)
+  double implicit_viscous_factor =
+      8;  // implicit: dt <= this x the explicit viscous bound (0 -> no bound)
   ImplicitScope implicit_scope = ImplicitScope::All;
   // [boundary]
   BoundaryMethod boundary = BoundaryMethod::Repulsive;
-  double swl = std::numeric_limits<double>::quiet_NaN();  // still-water level for eps(z); NaN -> eps(z)=1
+  double swl =
+      std::numeric_limits<double>::quiet_NaN();  // still-water level for eps(z); NaN -> eps(z)=1
   double still_depth = 0;
-  bool refined_a = false;       // SPHysics2D's refined repulsion coefficient
-  double epsilon_u_factor = 20; // the guide's 20 (SPHysics2D's code: 40)
-  bool no_slip = true;          // boundary particles in the viscous sum (Morris extrapolation)
-  bool wall_shear = false;      // no-slip walls also enter the velocity gradient (shear rate at walls)
+  bool refined_a = false;        // SPHysics2D's refined repulsion coefficient
+  double epsilon_u_factor = 20;  // the guide's 20 (SPHysics2D's code: 40)
+  bool no_slip = true;           // boundary particles in the viscous sum (Morris extrapolation)
+  bool wall_shear = false;  // no-slip walls also enter the velocity gradient (shear rate at walls)
   // [checks]
   double dt_min = 1e-9;
-  double density_band = 0.2;    // |rho/rho0 - 1| above this stops the run
+  double density_band = 0.2;  // |rho/rho0 - 1| above this stops the run
   double max_escape_fraction = 0.01;
   // [analysis]
   double front_threshold_neighbours = 3;  // a front particle needs this many fluid neighbours

@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 
 // The names sedsph gives its outputs, per folder of a run directory; a temporary of the atomic
 // writer is such a name followed by ".tmp.<pid>".
-const std::regex kTopFiles(R"((config\.toml|run\.log|series\.csv|frames\.pvd|performance\.json)(\.tmp\.[0-9]+)?)");
+const std::regex kTopFiles(
+    R"((config\.toml|run\.log|series\.csv|frames\.pvd|performance\.json)(\.tmp\.[0-9]+)?)");
 const std::regex kMarkerTemp(R"(\.sedsph-run\.tmp\.[0-9]+)");
 struct OutputFolder {
   const char* name;
@@ -91,17 +92,19 @@ DirectoryCheck prepare_run_directory(const std::string& dir, bool force) {
   const bool marked = !read_marker(d).empty();
   if (!force || !marked) {
     r.error = "output directory " + dir + " exists and is not empty";
-    r.error += marked ? "; use --force to replace the run in it or --restart " + dir + " to continue it"
-                      : " and holds no sedsph run (no " + std::string(kRunMarker) +
-                            " marker), so sedsph will not delete anything in it, even with --force; "
-                            "choose a new or empty --out directory";
+    r.error +=
+        marked ? "; use --force to replace the run in it or --restart " + dir + " to continue it"
+               : " and holds no sedsph run (no " + std::string(kRunMarker) +
+                     " marker), so sedsph will not delete anything in it, even with --force; "
+                     "choose a new or empty --out directory";
     return r;
   }
   // --force on a marked directory: delete sedsph's own outputs, keep and name everything else.
   for (const auto& e : fs::directory_iterator(d, ec)) {
     const std::string name = e.path().filename().string();
     if (name == kRunMarker) continue;
-    if (regular_file(e.path()) && (std::regex_match(name, kTopFiles) || std::regex_match(name, kMarkerTemp))) {
+    if (regular_file(e.path()) &&
+        (std::regex_match(name, kTopFiles) || std::regex_match(name, kMarkerTemp))) {
       fs::remove(e.path(), ec);
       continue;
     }
@@ -126,7 +129,8 @@ DirectoryCheck prepare_run_directory(const std::string& dir, bool force) {
   for (const auto& f : kFolders) {
     const fs::path p = d / f.name;
     if (fs::symlink_status(p, ec).type() != fs::file_type::not_found && !real_directory(p)) {
-      r.error = dir + "/" + f.name + " is not a directory sedsph made (a file or a symlink); move it away";
+      r.error = dir + "/" + f.name +
+                " is not a directory sedsph made (a file or a symlink); move it away";
       return r;
     }
   }
@@ -142,20 +146,23 @@ DirectoryCheck check_restart_directory(const std::string& dir, const std::string
     return r;
   }
   if (marker_value(text, "fingerprint") != fingerprint)
-    r.error = dir + "/" + kRunMarker + " belongs to another case ('" + marker_value(text, "case") + "', " +
-              marker_value(text, "case_file") + "): only run.end_time and run.checkpoint_interval may change on "
+    r.error = dir + "/" + kRunMarker + " belongs to another case ('" + marker_value(text, "case") +
+              "', " + marker_value(text, "case_file") +
+              "): only run.end_time and run.checkpoint_interval may change on "
               "restart";
   return r;
 }
 
 void write_run_marker(const std::string& dir, const RunMarker& m) {
-  auto quoted = [](std::string v) {  // one line, no quote: the marker stays readable by marker_value
-    for (char& c : v)
-      if (c == '"' || c == '\n' || c == '\r') c = '_';
-    return v;
-  };
+  auto quoted =
+      [](std::string v) {  // one line, no quote: the marker stays readable by marker_value
+        for (char& c : v)
+          if (c == '"' || c == '\n' || c == '\r') c = '_';
+        return v;
+      };
   std::ostringstream os;
-  os << "# sedsph run directory. sedsph --force deletes only its own outputs in a directory with this file.\n"
+  os << "# sedsph run directory. sedsph --force deletes only its own outputs in a directory with "
+        "this file.\n"
      << "format = \"" << m.format << "\"\n"
      << "case = \"" << quoted(m.case_name) << "\"\n"
      << "case_file = \"" << quoted(m.case_file) << "\"\n"

@@ -20,8 +20,8 @@ std::string fingerprint_hash(const std::string& config_fingerprint);
 
 // The outcome of preparing or checking a directory: empty `error` means it may be used.
 struct DirectoryCheck {
-  std::string error;               // the refusal, for stderr (exit 2)
-  std::vector<std::string> kept;   // files --force left alone (not sedsph's), relative paths
+  std::string error;              // the refusal, for stderr (exit 2)
+  std::vector<std::string> kept;  // files --force left alone (not sedsph's), relative paths
 };
 
 // For a new run in dir: absent or empty is fine; a non-empty one needs `force` and the marker,

@@ -1,12 +1,12 @@
 #include "io/vtu.hpp"
 
-#include "io/atomic_file.hpp"
-
 #include <cstdint>
 #include <cstdio>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "io/atomic_file.hpp"
 
 namespace sedsph {
 
@@ -20,7 +20,10 @@ class Base64 {
     const auto* b = static_cast<const unsigned char*>(data);
     for (std::size_t i = 0; i < len; ++i) {
       pending_[n_++] = b[i];
-      if (n_ == 3) { emit(3); n_ = 0; }
+      if (n_ == 3) {
+        emit(3);
+        n_ = 0;
+      }
     }
   }
   void finish() {  // the last one or two bytes, padded with '='
@@ -44,17 +47,27 @@ class Base64 {
   int n_ = 0;
 };
 
-template <class T> const char* vtk_type();
-template <> const char* vtk_type<double>() { return "Float64"; }
-template <> const char* vtk_type<std::int32_t>() { return "Int32"; }
-template <> const char* vtk_type<std::uint8_t>() { return "UInt8"; }
+template <class T>
+const char* vtk_type();
+template <>
+const char* vtk_type<double>() {
+  return "Float64";
+}
+template <>
+const char* vtk_type<std::int32_t>() {
+  return "Int32";
+}
+template <>
+const char* vtk_type<std::uint8_t>() {
+  return "UInt8";
+}
 
 // One DataArray of VTK binary inline data: a UInt32 byte count, then the raw little-endian
 // values, base64'd together, streamed to the file (a frame is never held in memory).
 template <class T, class Get>
 void array(AtomicFile& out, const char* name, int comps, std::size_t n, Get get) {
-  out.write(std::string("        <DataArray type=\"") + vtk_type<T>() + "\" Name=\"" + name + "\" NumberOfComponents=\"" +
-            std::to_string(comps) + "\" format=\"binary\">\n");
+  out.write(std::string("        <DataArray type=\"") + vtk_type<T>() + "\" Name=\"" + name +
+            "\" NumberOfComponents=\"" + std::to_string(comps) + "\" format=\"binary\">\n");
   const std::uint32_t bytes = static_cast<std::uint32_t>(n * comps * sizeof(T));
   Base64 b64(out);
   b64.put(&bytes, sizeof(bytes));
@@ -75,9 +88,11 @@ void write_vtu(const std::string& path, const Particles& p, double time) {
   char head[512];
   std::snprintf(head, sizeof head,
                 "<?xml version=\"1.0\"?>\n"
-                "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt32\">\n"
+                "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+                "header_type=\"UInt32\">\n"
                 "  <UnstructuredGrid>\n    <FieldData>\n"
-                "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">%.17g"
+                "      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" "
+                "format=\"ascii\">%.17g"
                 "</DataArray>\n    </FieldData>\n"
                 "    <Piece NumberOfPoints=\"%zu\" NumberOfCells=\"%zu\">\n"
                 "      <PointData Scalars=\"density\" Vectors=\"velocity\">\n",
@@ -96,16 +111,23 @@ void write_vtu(const std::string& path, const Particles& p, double time) {
   array<double>(out, "viscosity", 1, n, [&](std::size_t i, int) { return p.eta[i]; });
   // (a case without SPS or sediment has no velocity-gradient fields: all 0)
   const bool rh = p.rheology_fields;
-  array<double>(out, "shear_rate", 1, n, [&](std::size_t i, int) { return rh ? p.shear_rate[i] : 0.0; });
-  array<double>(out, "yield_stress", 1, n, [&](std::size_t i, int) { return rh ? p.tau_y[i] : 0.0; });
-  array<double>(out, "concentration", 1, n, [&](std::size_t i, int) { return rh ? p.conc[i] : 0.0; });
-  array<std::int32_t>(out, "id", 1, n, [&](std::size_t i, int) { return static_cast<std::int32_t>(p.id[i]); });
+  array<double>(out, "shear_rate", 1, n,
+                [&](std::size_t i, int) { return rh ? p.shear_rate[i] : 0.0; });
+  array<double>(out, "yield_stress", 1, n,
+                [&](std::size_t i, int) { return rh ? p.tau_y[i] : 0.0; });
+  array<double>(out, "concentration", 1, n,
+                [&](std::size_t i, int) { return rh ? p.conc[i] : 0.0; });
+  array<std::int32_t>(out, "id", 1, n,
+                      [&](std::size_t i, int) { return static_cast<std::int32_t>(p.id[i]); });
   out.write("      </PointData>\n      <Points>\n");
   array<double>(out, "Points", 3, n, [&](std::size_t i, int k) { return vec3(p.pos[i], k); });
   out.write("      </Points>\n      <Cells>\n");
-  array<std::int32_t>(out, "connectivity", 1, n, [](std::size_t i, int) { return static_cast<std::int32_t>(i); });
-  array<std::int32_t>(out, "offsets", 1, n, [](std::size_t i, int) { return static_cast<std::int32_t>(i + 1); });
-  array<std::uint8_t>(out, "types", 1, n, [](std::size_t, int) { return std::uint8_t{1}; });  // VTK_VERTEX
+  array<std::int32_t>(out, "connectivity", 1, n,
+                      [](std::size_t i, int) { return static_cast<std::int32_t>(i); });
+  array<std::int32_t>(out, "offsets", 1, n,
+                      [](std::size_t i, int) { return static_cast<std::int32_t>(i + 1); });
+  array<std::uint8_t>(out, "types", 1, n,
+                      [](std::size_t, int) { return std::uint8_t{1}; });  // VTK_VERTEX
   out.write("      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n");
   out.commit();
 }
@@ -113,10 +135,12 @@ void write_vtu(const std::string& path, const Particles& p, double time) {
 std::string pvd_document(const std::vector<PvdEntry>& frames) {
   std::ostringstream os;
   os.precision(12);
-  os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+  os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
+        "byte_order=\"LittleEndian\">\n"
      << "  <Collection>\n";
   for (const auto& f : frames)
-    os << "    <DataSet timestep=\"" << f.time << "\" group=\"\" part=\"0\" file=\"" << f.file << "\"/>\n";
+    os << "    <DataSet timestep=\"" << f.time << "\" group=\"\" part=\"0\" file=\"" << f.file
+       << "\"/>\n";
   os << "  </Collection>\n</VTKFile>\n";
   return os.str();
 }

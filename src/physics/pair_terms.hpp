@@ -24,14 +24,16 @@ inline auto pressure_factor_grenier(auto mj, auto Pi, auto Pj, auto inv_rho_ij, 
 
 // Interface term R_ij (P-11): K (rho_d - rho_l)/(rho_d + rho_l) |(P_i + P_j)/(rho_i rho_j)|.
 // inv_rho_ij = 1/(rho_i rho_j).
-inline double interface_term(double K, double rho0_a, double rho0_b, double Pi, double Pj, double inv_rho_ij) {
+inline double interface_term(double K, double rho0_a, double rho0_b, double Pi, double Pj,
+                             double inv_rho_ij) {
   const double hi = std::max(rho0_a, rho0_b), lo = std::min(rho0_a, rho0_b);
   return K * (hi - lo) / (hi + lo) * std::fabs((Pi + Pj) * inv_rho_ij);
 }
 
-// Morris et al. (1997) laminar viscosity (P-10): m_j 4 nu_ij (r_ij . grad W)/((rho_i+rho_j)(r^2+eta^2)) u_ij,
-// returned as the scalar factor of u_ij. inv_r2e = 1/(r^2 + eta^2) and inv_rho_sum =
-// 1/(rho_i + rho_j), shared by the pair's terms (a division costs several multiplications).
+// Morris et al. (1997) laminar viscosity (P-10): m_j 4 nu_ij (r_ij . grad
+// W)/((rho_i+rho_j)(r^2+eta^2)) u_ij, returned as the scalar factor of u_ij. inv_r2e = 1/(r^2 +
+// eta^2) and inv_rho_sum = 1/(rho_i + rho_j), shared by the pair's terms (a division costs several
+// multiplications).
 inline auto laminar_factor(auto mj, auto nu_ij, auto inv_rho_sum, auto r2, auto F, auto inv_r2e) {
   return mj * 4.0 * nu_ij * (r2 * F) * inv_r2e * inv_rho_sum;
 }
@@ -40,7 +42,8 @@ inline auto laminar_factor(auto mj, auto nu_ij, auto inv_rho_sum, auto r2, auto 
 // mu_ij = h u_ij.r_ij/(r^2 + eta^2), for approaching pairs only; scalar factor of r_ij.
 // inv_rho_ij = 1/rho_ij (the pair's mean density). Branch-free (min instead of a test): about
 // half the pairs approach, unpredictably.
-inline auto artificial_factor(auto mj, auto alpha, auto h, auto cij, auto inv_rho_ij, auto ur, auto F, auto inv_r2e) {
+inline auto artificial_factor(auto mj, auto alpha, auto h, auto cij, auto inv_rho_ij, auto ur,
+                              auto F, auto inv_r2e) {
   const auto mu = h * vmin(ur, decltype(ur)(0.0)) * inv_r2e;
   return mj * alpha * cij * mu * inv_rho_ij * F;  // -m_j * (-alpha c mu / rho) * F
 }
@@ -54,7 +57,8 @@ inline auto continuity_classic(auto mj, auto ur, auto F) { return mj * ur * F; }
 // Density diffusion (Molteni & Colagrossi 2009), a Brookshaw Laplacian of rho:
 //   delta h c0 * 2 V_j (rho_i - rho_j) (r_ij.grad W)/(r^2 + eta^2).
 // For the Fourtakas et al. (2019) variant drho_ij is rho_i - rho_j minus its hydrostatic part.
-inline auto density_diffusion(auto delta_h_c0, auto Vj, auto drho_ij, auto r2, auto F, auto inv_r2e) {
+inline auto density_diffusion(auto delta_h_c0, auto Vj, auto drho_ij, auto r2, auto F,
+                              auto inv_r2e) {
   return delta_h_c0 * Vj * 2.0 * drho_ij * (r2 * F) * inv_r2e;
 }
 

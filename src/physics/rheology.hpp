@@ -25,7 +25,9 @@ struct HBPParams {
 // HBP effective viscosity, Zhu, Kim & De Kee 2005 regularisation (P-18):
 //   eta = mu0 |g|^(n-1) + (tau_y/|g|)(1 - exp(-m|g|)), |g| floored at shear_rate_min, eta capped.
 // mu0 |g|^(n-1) at a floored shear rate g, uncapped (shared by the two laws below).
-inline double hbp_power_part(double g, const HBPParams& p) { return p.n == 1.0 ? p.mu0 : p.mu0 * std::pow(g, p.n - 1.0); }
+inline double hbp_power_part(double g, const HBPParams& p) {
+  return p.n == 1.0 ? p.mu0 : p.mu0 * std::pow(g, p.n - 1.0);
+}
 
 inline double hbp_viscosity(double shear, double tau_y, const HBPParams& p) {
   const double g = std::max(shear, p.shear_rate_min);

@@ -4,7 +4,8 @@
 // viscoplastic bed has nu up to eta_max/rho (0.5 m^2/s for the sand), which makes that bound 10-20
 // times smaller than the acoustic one. Here the Morris term of MODEL.md §4 with the pair
 // viscosities of §6, frozen at the half step (Picard-lagged in eta), is taken implicitly:
-//   m_i u_i + dt sum_j w_ij (u_i - u_j) = m_i u*_i,   w_ij = -m_i m_j 4 nu_ij r.gradW / ((rho_i+rho_j)(r^2+eta^2)),
+//   m_i u_i + dt sum_j w_ij (u_i - u_j) = m_i u*_i,   w_ij = -m_i m_j 4 nu_ij r.gradW /
+//   ((rho_i+rho_j)(r^2+eta^2)),
 // with u* the velocity after the explicit forces. w_ij = w_ji (nu_ij is symmetric), so the
 // system is symmetric positive definite and conserves momentum; it is solved by conjugate
 // gradients with a Jacobi preconditioner. Walls, frozen sediment and moving gates are known
@@ -34,12 +35,16 @@ void Simulation::implicit_viscosity(double dt, int picard) {
   unknown_.assign(n, 0);
   rows_.clear();
   for (std::size_t i = 0; i < n; ++i) {
-    unknown_[i] = p_.kind[i] == Kind::Fluid && !phases[p_.phase[i]].frozen && (all || csr_.used[i] > 0);
+    unknown_[i] =
+        p_.kind[i] == Kind::Fluid && !phases[p_.phase[i]].frozen && (all || csr_.used[i] > 0);
     if (unknown_[i]) rows_.push_back(static_cast<std::uint32_t>(i));
   }
   ustar_ = p_.vel;
-  if (picard > 0 && csr_.with_nu)  // (the rows' weights include the viscosities they would re-evaluate)
-    throw std::logic_error("implicit_viscosity: Picard re-evaluations with rows built for numerics.implicit_picard = 0");
+  if (picard > 0 &&
+      csr_.with_nu)  // (the rows' weights include the viscosities they would re-evaluate)
+    throw std::logic_error(
+        "implicit_viscosity: Picard re-evaluations with rows built for numerics.implicit_picard = "
+        "0");
   // The first guess: u* plus the last solve's viscous acceleration over this dt (the half step's
   // solve for the whole step's, the previous step's whole one for the half step's: the same
   // operator to first order in dt). The solve converges to the same tolerance from it.
@@ -57,9 +62,11 @@ void Simulation::implicit_viscosity(double dt, int picard) {
   if (guess) {
     const double inv_dt = 1.0 / dt;
 #pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
-    for (std::size_t i = 0; i < n; ++i) p.viscous_rate[i] = unknown_[i] ? (p.vel[i] - ustar_[i]) * inv_dt : Vec{};
+    for (std::size_t i = 0; i < n; ++i)
+      p.viscous_rate[i] = unknown_[i] ? (p.vel[i] - ustar_[i]) * inv_dt : Vec{};
   }
-  timings_.viscous += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  timings_.viscous +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 }
 
 // One linear solve with the current viscosities; the current velocities are the first guess.
@@ -90,7 +97,8 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
       const std::size_t j = A.col[k];
       const bool fj = p.kind[j] == Kind::Fluid;
       // (rounded to the entry's precision before the diagonal takes it: a pair of unknowns then
-      // enters both rows' diagonals and off-diagonals with one value, and exchanges momentum exactly)
+      // enters both rows' diagonals and off-diagonals with one value, and exchanges momentum
+      // exactly)
       const double nu = A.with_nu ? 1.0 : (fj ? pair_viscosity(phases, p, conc, i, j) : nu_i);
       const double w = static_cast<float>(dt * nu * A.geo[k]);
       diag += w;
@@ -122,7 +130,8 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
   // (A x)_i of row i
   auto product = [&](const std::vector<Vec>& x, std::size_t i) {
     Vec s = x[i] * A.diag[i];
-    for (std::size_t k = A.offset[i], e = A.offset[i] + A.used[i]; k < e; ++k) s -= x[A.col[k]] * A.val[k];
+    for (std::size_t k = A.offset[i], e = A.offset[i] + A.used[i]; k < e; ++k)
+      s -= x[A.col[k]] * A.val[k];
     return s;
   };
   // Converged when |r| <= tol |b|, or below the round-off of a velocity of 1e-12 c0 (still fluid).
@@ -136,13 +145,20 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
     cg_r_[i] = A.rhs[i] - product(cg_x_, i);
     cg_z_[i] = cg_r_[i] * (1.0 / A.diag[i]);
     cg_d_[i] = cg_z_[i];  // (the products of this loop gather x, not d)
-    for (int c = 0; c < D; ++c) { rz[c] += cg_r_[i][c] * cg_z_[i][c]; rr[c] += cg_r_[i][c] * cg_r_[i][c]; }
+    for (int c = 0; c < D; ++c) {
+      rz[c] += cg_r_[i][c] * cg_z_[i][c];
+      rr[c] += cg_r_[i][c] * cg_r_[i][c];
+    }
   }
   constexpr int kMaxIterations = 1000;
   int it = 0;
   bool done[D];
   for (int c = 0; c < D; ++c) done[c] = std::sqrt(rr[c]) <= target[c];
-  auto all_done = [&] { for (int c = 0; c < D; ++c) if (!done[c]) return false; return true; };
+  auto all_done = [&] {
+    for (int c = 0; c < D; ++c)
+      if (!done[c]) return false;
+    return true;
+  };
   while (!all_done() && it < kMaxIterations) {
     ++it;
     double dq[D] = {};
@@ -174,7 +190,8 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
     }
 #pragma omp parallel for schedule(static) if (parallel)
     for (std::size_t r = 0; r < nr; ++r)
-      for (int c = 0; c < D; ++c) cg_d_[rows[r]][c] = cg_z_[rows[r]][c] + beta[c] * cg_d_[rows[r]][c];
+      for (int c = 0; c < D; ++c)
+        cg_d_[rows[r]][c] = cg_z_[rows[r]][c] + beta[c] * cg_d_[rows[r]][c];
   }
 #pragma omp parallel for schedule(static) if (parallel)
   for (std::size_t r = 0; r < nr; ++r) p.vel[rows[r]] = cg_x_[rows[r]];

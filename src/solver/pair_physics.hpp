@@ -29,8 +29,10 @@ inline std::vector<PhaseData> phase_data(const Config& cfg) {
     d.rho0 = p.rho0;
     d.nu = p.nu;
     const double phi = p.phi_deg * M_PI / 180.0;
-    d.sin_phi = std::sin(phi); d.cos_phi = std::cos(phi);
-    d.cohesion = p.cohesion; d.tau_y = p.tau_y;
+    d.sin_phi = std::sin(phi);
+    d.cos_phi = std::cos(phi);
+    d.cohesion = p.cohesion;
+    d.tau_y = p.tau_y;
     d.yield_total = p.yield_pressure == YieldPressure::Total;
     d.hbp = {p.mu0, p.n, p.m, p.shear_rate_min, p.eta_max};
     out.push_back(d);
@@ -42,21 +44,24 @@ inline std::vector<PhaseData> phase_data(const Config& cfg) {
 // of the phases' nu; sediment-sediment the harmonic mean of the effective viscosities over the
 // mean density (P-19); water-sediment Owen's mixture viscosity at the pair's mean concentration
 // (P-20, P-21). Symmetric in i and j.
-[[gnu::always_inline]] inline double sediment_pair_viscosity(const Particles& p, std::size_t i, std::size_t j) {
+[[gnu::always_inline]] inline double sediment_pair_viscosity(const Particles& p, std::size_t i,
+                                                             std::size_t j) {
   return rheology::harmonic_mean(p.eta[i], p.eta[j]) / (0.5 * (p.rho[i] + p.rho[j]));
 }
 // conc: the concentrations the evaluation uses (p.conc, or the lagged ones: Simulation).
 // (pi, pj: the phases of i and j, where the caller has them)
-[[gnu::always_inline]] inline double pair_viscosity(const PhaseData& pi, const PhaseData& pj, const Particles& p,
-                                                    const double* conc, std::size_t i, std::size_t j) {
+[[gnu::always_inline]] inline double pair_viscosity(const PhaseData& pi, const PhaseData& pj,
+                                                    const Particles& p, const double* conc,
+                                                    std::size_t i, std::size_t j) {
   if (pi.sediment && pj.sediment) return sediment_pair_viscosity(p, i, j);
   if (!pi.sediment && !pj.sediment) return 0.5 * (pi.nu + pj.nu);
   const PhaseData& w = pi.sediment ? pj : pi;
   const PhaseData& s = pi.sediment ? pi : pj;
   return rheology::owen_mixture_nu(w.nu, 0.5 * (conc[i] + conc[j]), s.rho0, w.rho0);
 }
-[[gnu::always_inline]] inline double pair_viscosity(const std::vector<PhaseData>& phases, const Particles& p,
-                                                    const double* conc, std::size_t i, std::size_t j) {
+[[gnu::always_inline]] inline double pair_viscosity(const std::vector<PhaseData>& phases,
+                                                    const Particles& p, const double* conc,
+                                                    std::size_t i, std::size_t j) {
   return pair_viscosity(phases[p.phase[i]], phases[p.phase[j]], p, conc, i, j);
 }
 
@@ -76,7 +81,8 @@ inline double no_slip_ratio(const Particles& p, std::size_t j, const Vec& rij, d
   const double dj = p.wall_dist[j];
   return di > 0 ? std::min(kMorrisBetaMax, dj / std::max(di, 0.5 * dx)) : kMorrisBetaMax;
 }
-inline Vec no_slip_velocity(const Particles& p, std::size_t i, std::size_t j, const Vec& rij, double dx) {
+inline Vec no_slip_velocity(const Particles& p, std::size_t i, std::size_t j, const Vec& rij,
+                            double dx) {
   return p.vel[j] + (p.vel[j] - p.vel[i]) * no_slip_ratio(p, j, rij, dx);
 }
 

@@ -2,13 +2,13 @@
 //  pass 1 (GradientPass): velocity gradient -> |gamma_dot|, HBP viscosity, yield stress, SPS
 //          stress, sediment concentration C (MODEL.md §4-§6);
 //  pass 2 (ForcePass): momentum (P-10) and continuity (P-9), boundary forces, time-step data.
+#include <omp.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <type_traits>
-
-#include <omp.h>
 
 #include "core/pair_loop.hpp"
 #include "core/threads.hpp"
@@ -27,7 +27,8 @@ struct ConcSums {
   double wsum = 0, wsed = 0;
   // a fluid pair's terms for both sides, with the phases of i and j
   static void add_pair(double W, bool sediment_i, bool sediment_j, ConcSums& ai, ConcSums& aj) {
-    ai.wsum += W; aj.wsum += W;
+    ai.wsum += W;
+    aj.wsum += W;
     if (sediment_j) ai.wsed += W;
     if (sediment_i) aj.wsed += W;
   }
@@ -39,7 +40,8 @@ struct ConcSums {
 // Shared by the gradient pass and by the force pass when it carries the lagged SPS stress.
 // The moments (M, My) only in the pass of a case that reads them (Moments): without them the
 // accumulator that each pair's second side writes to is half the size.
-template <int> struct NoMoment {};
+template <int>
+struct NoMoment {};
 template <bool Moments>
 struct GradientSumsT {
   Tensor2 G;
@@ -48,18 +50,28 @@ struct GradientSumsT {
   ConcSums conc;
   std::uint32_t count = 0;
 };
-template <class S> inline constexpr bool kIsGradientSums = false;
-template <bool M> inline constexpr bool kIsGradientSums<GradientSumsT<M>> = true;
-// whether a sums type carries the renormalisation moment M (the force pass's do, for the lagged SPS)
-template <class S> inline constexpr bool kHasMoment = true;
-template <> inline constexpr bool kHasMoment<GradientSumsT<false>> = false;
+template <class S>
+inline constexpr bool kIsGradientSums = false;
+template <bool M>
+inline constexpr bool kIsGradientSums<GradientSumsT<M>> = true;
+// whether a sums type carries the renormalisation moment M (the force pass's do, for the lagged
+// SPS)
+template <class S>
+inline constexpr bool kHasMoment = true;
+template <>
+inline constexpr bool kHasMoment<GradientSumsT<false>> = false;
 // The force pass's share for the lagged SPS stress (water only): the gradient and its moment,
 // when the gradient is renormalised; without that, the three sums of its symmetric part are all
 // that the SPS stress and the shear rate read (D.xz = G.xz + G.zx: one sum fewer, and no moment).
 template <class S = double>
-struct GradientOnlySumsT { Tensor2T<S> G; SymTensorT<S> M; };
+struct GradientOnlySumsT {
+  Tensor2T<S> G;
+  SymTensorT<S> M;
+};
 template <class S = double>
-struct StrainSumsT { SymTensorT<S> D; };
+struct StrainSumsT {
+  SymTensorT<S> D;
+};
 
 // The renormalisation L = M^-1 of a kernel moment M = -sum V_j r_ij (x) grad W (the identity where
 // M is near singular: at free surfaces).
@@ -75,19 +87,21 @@ struct VelocityGradient {
   bool correct;     // renormalise with M = -sum V_j r_ij (x) grad W (exact for linear fields)
   bool wall_shear;  // no-slip wall particles enter the gradient
   double dx;
-  bool yield_moment = false;  // numerics.yield_term = "stress_divergence": also My, over fluid and no-slip walls
+  bool yield_moment =
+      false;  // numerics.yield_term = "stress_divergence": also My, over fluid and no-slip walls
 
   // A pair of fluid particles, both sides' sums from the pair's shared terms: for j the same
   // u_j - u_i and r_ij (both signs flip), with V_i. Counts and concentration sums only into
   // GradientSums (not into the force pass's sums for the lagged SPS stress).
   template <bool M>
-  [[gnu::always_inline]] void fluid_pair(std::size_t i, const Neighbour& nb, GradientSumsT<M>& ai, GradientSumsT<M>& aj) const {
+  [[gnu::always_inline]] void fluid_pair(std::size_t i, const Neighbour& nb, GradientSumsT<M>& ai,
+                                         GradientSumsT<M>& aj) const {
     fluid_pair(i, p.mass[i] / p.rho[i], p.vel[i], nb, ai, aj);
   }
   // ... with i's volume m_i/rho_i and velocity given (read once per particle by the caller)
   template <class Sums>
-  [[gnu::always_inline]] void fluid_pair(std::size_t i, double Vi, const Vec& ui, const Neighbour& nb, Sums& ai,
-                                         Sums& aj) const {
+  [[gnu::always_inline]] void fluid_pair(std::size_t i, double Vi, const Vec& ui,
+                                         const Neighbour& nb, Sums& ai, Sums& aj) const {
     const std::size_t j = nb.j;
     const Vec& rij = nb.rij;
     const double F = nb.F;
@@ -95,25 +109,36 @@ struct VelocityGradient {
     gradient_terms(Vi, Vj, p.vel[j] - ui, rij, F, ai, aj);
     if constexpr (kIsGradientSums<Sums>) {
       if constexpr (kHasMoment<Sums>)
-        if (yield_moment) { add_moment(ai.My, rij, F * Vj); add_moment(aj.My, rij, F * Vi); }
-      ++ai.count; ++aj.count;
+        if (yield_moment) {
+          add_moment(ai.My, rij, F * Vj);
+          add_moment(aj.My, rij, F * Vi);
+        }
+      ++ai.count;
+      ++aj.count;
       // the concentration C counts fluid neighbours only
-      ConcSums::add_pair(nb.W, phases[p.phase[i]].sediment, phases[p.phase[j]].sediment, ai.conc, aj.conc);
+      ConcSums::add_pair(nb.W, phases[p.phase[i]].sediment, phases[p.phase[j]].sediment, ai.conc,
+                         aj.conc);
     }
   }
   // The gradient's and the moment's terms of a fluid pair for both sides (S = double, or the pair
   // loop's lanes): du = u_j - u_i.
   template <class S, class Sums>
-  [[gnu::always_inline]] void gradient_terms(double Vi, const S& Vj, const VecT<kDim, S>& du, const VecT<kDim, S>& rij,
-                                             const S& F, Sums& ai, Sums& aj) const {
+  [[gnu::always_inline]] void gradient_terms(double Vi, const S& Vj, const VecT<kDim, S>& du,
+                                             const VecT<kDim, S>& rij, const S& F, Sums& ai,
+                                             Sums& aj) const {
     if constexpr (std::is_same_v<Sums, StrainSumsT<S>>) {
       const SymTensorT<S> d = strain_term(du, rij, F);
-      add(ai.D, d, Vj); add(aj.D, d, Vi);
+      add(ai.D, d, Vj);
+      add(aj.D, d, Vi);
     } else {
       const Tensor2T<S> g = gradient_term(du, rij, F);
-      add(ai.G, g, Vj); add(aj.G, g, Vi);
+      add(ai.G, g, Vj);
+      add(aj.G, g, Vi);
       if constexpr (kHasMoment<Sums>)
-        if (correct) { add_moment(ai.M, rij, F * Vj); add_moment(aj.M, rij, F * Vi); }
+        if (correct) {
+          add_moment(ai.M, rij, F * Vj);
+          add_moment(aj.M, rij, F * Vi);
+        }
     }
   }
   // Fluid i, boundary j: counted; with boundary.wall_shear, no-slip walls shear the fluid: they
@@ -169,36 +194,53 @@ struct VelocityGradient {
     return {du[0] * rij[0] * F, (du[0] * rij[1] + du[1] * rij[0]) * F, du[1] * rij[1] * F};
   }
   template <class S>
-  static void add(Tensor2T<S>& t, const Tensor2T<S>& d, const auto& s) { t.xx += d.xx * s; t.xz += d.xz * s; t.zx += d.zx * s; t.zz += d.zz * s; }
+  static void add(Tensor2T<S>& t, const Tensor2T<S>& d, const auto& s) {
+    t.xx += d.xx * s;
+    t.xz += d.xz * s;
+    t.zx += d.zx * s;
+    t.zz += d.zz * s;
+  }
   template <class S>
-  static void add(SymTensorT<S>& t, const SymTensorT<S>& d, const auto& s) { t.xx += d.xx * s; t.xz += d.xz * s; t.zz += d.zz * s; }
+  static void add(SymTensorT<S>& t, const SymTensorT<S>& d, const auto& s) {
+    t.xx += d.xx * s;
+    t.xz += d.xz * s;
+    t.zz += d.zz * s;
+  }
   // a kernel moment's term -r_ij (x) r_ij F V (symmetric), with FV = F V
   template <class S>
   static void add_moment(SymTensorT<S>& t, const VecT<kDim, S>& rij, const S& FV) {
-    t.xx -= rij[0] * rij[0] * FV; t.xz -= rij[0] * rij[1] * FV; t.zz -= rij[1] * rij[1] * FV;
+    t.xx -= rij[0] * rij[0] * FV;
+    t.xz -= rij[0] * rij[1] * FV;
+    t.zz -= rij[1] * rij[1] * FV;
   }
 };
 
-VelocityGradient velocity_gradient(const Config& cfg, const Particles& p, const std::vector<PhaseData>& phases) {
-  return {p, phases, cfg.gradient_correction, cfg.wall_shear && cfg.boundary != BoundaryMethod::Dynamic, cfg.dx};
+VelocityGradient velocity_gradient(const Config& cfg, const Particles& p,
+                                   const std::vector<PhaseData>& phases) {
+  return {p, phases, cfg.gradient_correction,
+          cfg.wall_shear && cfg.boundary != BoundaryMethod::Dynamic, cfg.dx};
 }
 
-template <bool Moments>  // the renormalisation or the yield stress's moment (numerics.gradient_correction, yield_term)
+template <bool Moments>  // the renormalisation or the yield stress's moment
+                         // (numerics.gradient_correction, yield_term)
 struct GradientPass {
   VelocityGradient vg;
   const SPSModel& sps;
   bool use_sps;
   Particles& out;
-  std::uint32_t* neighbours;  // if set: the number of neighbours of each i (sizes the implicit solve's rows)
-  double* eta_yield;          // numerics.yield_term = "stress_divergence": each i's yield part of eta (else null)
-  SymTensor* yield_L;         // ... and the renormalisation of its divergence, My^-1 (else null)
+  std::uint32_t*
+      neighbours;  // if set: the number of neighbours of each i (sizes the implicit solve's rows)
+  double* eta_yield;  // numerics.yield_term = "stress_divergence": each i's yield part of eta (else
+                      // null)
+  SymTensor* yield_L;  // ... and the renormalisation of its divergence, My^-1 (else null)
 
   using Acc = GradientSumsT<Moments>;
   bool wants(std::size_t i) const { return vg.p.kind[i] == Kind::Fluid; }
   Acc begin(std::size_t) const { return {}; }
   // Each pair once (core/pair_loop.hpp): between fluid particles both sides' sums; with a
   // boundary particle the one-sided term for the fluid side.
-  [[gnu::always_inline]] void pair_both(std::size_t i, const Neighbour& nb, Acc& ai, Acc& aj) const {
+  [[gnu::always_inline]] void pair_both(std::size_t i, const Neighbour& nb, Acc& ai,
+                                        Acc& aj) const {
     const std::size_t j = nb.j;
     const bool fi = vg.p.kind[i] == Kind::Fluid, fj = vg.p.kind[j] == Kind::Fluid;
     if (fi && fj) return vg.fluid_pair(i, nb, ai, aj);
@@ -248,7 +290,10 @@ struct WallPressurePass {
   Vec g;
   Particles& out;
 
-  struct Acc { double w = 0, pw = 0; Vec rw; };
+  struct Acc {
+    double w = 0, pw = 0;
+    Vec rw;
+  };
   bool wants(std::size_t i) const { return p.kind[i] == Kind::Boundary; }
   Acc begin(std::size_t) const { return {}; }
   void pair(std::size_t, const Neighbour& nb, Acc& a) const {
@@ -275,15 +320,16 @@ enum class PhaseMix { OneNewtonian, OneHBP, Many };
 // is then not needed.
 // Extras (the implicit viscous update, shifting or pressure-extrapolated walls): the accumulator
 // carries those options' sums; Xsph (XSPH or shifting): it carries the XSPH sum, and with Extras
-// shifting's. Without either it is 24 bytes (40 with XSPH): the time-step data are not in it (Local).
-// StrainConc (numerics.velocity_gradient = "lagged" with a sediment phase): the symmetric part and
-// the concentration's sums, and the next evaluation's rheology from them.
+// shifting's. Without either it is 24 bytes (40 with XSPH): the time-step data are not in it
+// (Local). StrainConc (numerics.velocity_gradient = "lagged" with a sediment phase): the symmetric
+// part and the concentration's sums, and the next evaluation's rheology from them.
 enum class FusedSums { None, Strain, Gradient, StrainConc };
 template <PhaseMix Mix, FusedSums Fused, bool Extras, bool Xsph>
 struct ForcePass {
   static constexpr bool FusedSps = Fused != FusedSums::None;
   // W itself (not its gradient) enters only XSPH and shifting
-  static constexpr bool kNeedsKernelValue = Xsph || Fused == FusedSums::StrainConc;  // (a case with shifting has Xsph)
+  static constexpr bool kNeedsKernelValue =
+      Xsph || Fused == FusedSums::StrainConc;  // (a case with shifting has Xsph)
   const Particles& p;
   const std::vector<PhaseData>& phases;
   const Config& cfg;
@@ -296,17 +342,18 @@ struct ForcePass {
   bool dynamic_bc, extrapolated_bc, implicit_viscosity;
   ViscousCSR* csr;  // implicit viscosity: the rows' neighbours and geometric weights (else null)
   const std::vector<SymTensor>& sps_in;  // the SPS stress / rho of the momentum equation
-  const double* conc_in;                 // the concentrations of Owen's viscosity (lagged with StrainConc)
-  VelocityGradient vg;                   // FusedSps: the gradient sums (a copy: its flags stay in registers)
+  const double* conc_in;  // the concentrations of Owen's viscosity (lagged with StrainConc)
+  VelocityGradient vg;    // FusedSps: the gradient sums (a copy: its flags stay in registers)
   const SPSModel& sps_model;
   bool yield_divergence;  // sediment-sediment pairs carry the particles' yield stresses in sps_in
   const SymTensor* yield_L;  // ... through the renormalised kernel gradient, (L_i + L_j)/2 grad W
-  double inv_w_dx;        // numerics.shifting: 1 / W(dx), for the tensile term (0: no shifting)
-  bool lanes_on = true;   // the pair loop's lanes where kLanes allows them (Simulation::set_lanes)
+  double inv_w_dx;           // numerics.shifting: 1 / W(dx), for the tensile term (0: no shifting)
+  bool lanes_on = true;  // the pair loop's lanes where kLanes allows them (Simulation::set_lanes)
   // Copies of the constants that the fluid pair function reads: members by value, so that on the
   // pair loop's copy of the pass they stay in registers (core/pair_loop.hpp).
   bool continuity_grenier = cfg.continuity == ContinuityForm::Grenier;
-  bool implicit_all = cfg.implicit_scope == ImplicitScope::All;  // else only pairs with a sediment particle
+  bool implicit_all =
+      cfg.implicit_scope == ImplicitScope::All;  // else only pairs with a sediment particle
   bool pressure_grenier = cfg.pressure_gradient == PressureForm::Grenier;
   bool sps_on = cfg.sps;
   DensityDiffusion diffusion = cfg.diffusion;
@@ -325,16 +372,25 @@ struct ForcePass {
     double volume;  // m_i / rho_i (the fused SPS gradient)
   };
   Side context(std::size_t i) const {
-    return {i, p.kind[i] == Kind::Fluid, p.phase[i], p.mass[i], p.rho[i], in.inv_rho[i], in.p_rho2[i], in.sound[i], out.press[i], p.vel[i],
+    return {i,
+            p.kind[i] == Kind::Fluid,
+            p.phase[i],
+            p.mass[i],
+            p.rho[i],
+            in.inv_rho[i],
+            in.p_rho2[i],
+            in.sound[i],
+            out.press[i],
+            p.vel[i],
             FusedSps ? p.mass[i] / p.rho[i] : 0.0};
   }
   ForceTotals* thread_totals = nullptr;  // this tile's thread's slot (bind_thread)
   void bind_thread(int t) { thread_totals = &totals[static_cast<std::size_t>(t)]; }
 
-  // Lind et al. (2012) particle shifting: grad C_i = sum_j V_j (1 + 0.2 (W_ij/W(dx))^4) grad_i W_ij;
-  // the tensile term (Monaghan 2000) also pushes apart particles that clump on a lattice.
-  // A wall particle's volume: its wall's spacing to the dimension (the pressure-extrapolated
-  // walls and the shifting's concentration count walls as filled space).
+  // Lind et al. (2012) particle shifting: grad C_i = sum_j V_j (1 + 0.2 (W_ij/W(dx))^4) grad_i
+  // W_ij; the tensile term (Monaghan 2000) also pushes apart particles that clump on a lattice. A
+  // wall particle's volume: its wall's spacing to the dimension (the pressure-extrapolated walls
+  // and the shifting's concentration count walls as filled space).
   double wall_volume(std::size_t j) const {
     return kDim == 2 ? p.spacing[j] * p.spacing[j] : std::pow(p.spacing[j], kDim);
   }
@@ -357,20 +413,23 @@ struct ForcePass {
     std::size_t k = 0;     // implicit viscosity: the next free entry of the particle's CSR row
   };
   struct NoShift {};
-  struct ShiftSums {       // numerics.shifting (a case with it has Extras and Xsph)
-    Vec gradc;             // the gradient of the particle concentration, with the tensile term
-    double divr = 0;       // div r = -sum_j V_j r_ij . grad W (kDim inside the fluid)
+  struct ShiftSums {  // numerics.shifting (a case with it has Extras and Xsph)
+    Vec gradc;        // the gradient of the particle concentration, with the tensile term
+    double divr = 0;  // div r = -sum_j V_j r_ij . grad W (kDim inside the fluid)
   };
   // What the neighbours add to a particle: the array that the pair loop keeps per particle
   // (S = double), or kLanes particles' terms in the pair loop's lanes (S = Lanes).
   template <class S>
   struct AccT {
-    VecT<kDim, S> a; S drho = 0;
+    VecT<kDim, S> a;
+    S drho = 0;
     [[no_unique_address]] std::conditional_t<Xsph, VecT<kDim, S>, NoXsph> xsph;
     [[no_unique_address]] std::conditional_t<Extras, ExtraSums, NoExtras> x;
     [[no_unique_address]] std::conditional_t<Extras && Xsph, ShiftSums, NoShift> shift;
-    [[no_unique_address]] std::conditional_t<Fused == FusedSums::Gradient, GradientOnlySumsT<S>,
-                                             std::conditional_t<FusedSps, StrainSumsT<S>, NoGradient>> grad;
+    [[no_unique_address]] std::conditional_t<
+        Fused == FusedSums::Gradient, GradientOnlySumsT<S>,
+        std::conditional_t<FusedSps, StrainSumsT<S>, NoGradient>>
+        grad;
     [[no_unique_address]] std::conditional_t<Fused == FusedSums::StrainConc, ConcSums, NoConc> conc;
   };
   using Acc = AccT<double>;
@@ -378,7 +437,11 @@ struct ForcePass {
   // registers: core/pair_loop.hpp); what a pair adds to them from j's side goes straight to the
   // thread's maxima (fold), which gives the same maxima as a per-particle sum would.
   template <class S>
-  struct LocalT { S sigma = 0; double nu = 0; std::uint32_t pairs = 0; };
+  struct LocalT {
+    S sigma = 0;
+    double nu = 0;
+    std::uint32_t pairs = 0;
+  };
   using Local = LocalT<double>;
 
   // What the fluid pair function reads of neighbour j, each where a term needs it: from its index
@@ -406,8 +469,16 @@ struct ForcePass {
     const std::uint8_t* kind;
   };
   LaneView lane_view() const {
-    return {p.mass.data(), p.rho.data(), in.inv_rho.data(), in.p_rho2.data(), out.press.data(), in.sound.data(),
-            p.vel.data(), in.sps_xx.data(), in.sps_xz.data(), in.sps_zz.data(),
+    return {p.mass.data(),
+            p.rho.data(),
+            in.inv_rho.data(),
+            in.p_rho2.data(),
+            out.press.data(),
+            in.sound.data(),
+            p.vel.data(),
+            in.sps_xx.data(),
+            in.sps_xz.data(),
+            in.sps_zz.data(),
             reinterpret_cast<const std::uint8_t*>(p.kind.data())};
   }
   struct JLanes {
@@ -422,7 +493,8 @@ struct ForcePass {
     Lanes sound() const { return load_lanes(v.sound, k, count); }
     VecT<kDim, Lanes> vel() const { return load_vec_lanes(v.vel, k, count); }
     SymTensorT<Lanes> sps() const {
-      return {load_lanes(v.sps_xx, k, count), load_lanes(v.sps_xz, k, count), load_lanes(v.sps_zz, k, count)};
+      return {load_lanes(v.sps_xx, k, count), load_lanes(v.sps_xz, k, count),
+              load_lanes(v.sps_zz, k, count)};
     }
   };
 
@@ -441,15 +513,24 @@ struct ForcePass {
     if constexpr (Xsph)
       for (int d = 0; d < kDim; ++d) f(acc.xsph[d]);
     if constexpr (Fused == FusedSums::Gradient) {
-      f(acc.grad.G.xx); f(acc.grad.G.xz); f(acc.grad.G.zx); f(acc.grad.G.zz);
-      f(acc.grad.M.xx); f(acc.grad.M.xz); f(acc.grad.M.zz);
+      f(acc.grad.G.xx);
+      f(acc.grad.G.xz);
+      f(acc.grad.G.zx);
+      f(acc.grad.G.zz);
+      f(acc.grad.M.xx);
+      f(acc.grad.M.xz);
+      f(acc.grad.M.zz);
     } else if constexpr (FusedSps) {
-      f(acc.grad.D.xx); f(acc.grad.D.xz); f(acc.grad.D.zz);
+      f(acc.grad.D.xx);
+      f(acc.grad.D.xz);
+      f(acc.grad.D.zz);
     }
   }
-  [[gnu::always_inline]] LaneMask pair_lanes(const LaneView& view, const Side& si, LaneNeighbour& nb, AccT<Lanes>& ai,
-                                              LaneLocal& li, AccT<Lanes>& aj) const {
-    const LaneMask fluid = lanes_equal(view.kind, nb.k, nb.count, static_cast<std::uint8_t>(Kind::Fluid));
+  [[gnu::always_inline]] LaneMask pair_lanes(const LaneView& view, const Side& si,
+                                             LaneNeighbour& nb, AccT<Lanes>& ai, LaneLocal& li,
+                                             AccT<Lanes>& aj) const {
+    const LaneMask fluid =
+        lanes_equal(view.kind, nb.k, nb.count, static_cast<std::uint8_t>(Kind::Fluid));
     LaneMask left = nb.in && !fluid;  // the walls, and Fourtakas's pairs beyond the series
     if (diffusion == DensityDiffusion::Fourtakas)
       left = left || (nb.in && !eos0.series_range(eos0.rho0 * dot(splat<Lanes>(gravity), nb.rij)));
@@ -482,12 +563,18 @@ struct ForcePass {
       if (csr) a.x.k = csr->offset[i];
     return a;
   }
-  // A wall's laminar weight for the implicit solve, -m_i (m_j 4 r.gradW/((rho_i+rho_j)(r^2+eta^2))),
-  // with (1 + beta) of Morris's extrapolation folded in; with csr->with_nu also times the fluid
-  // particle's own nu, the wall pair's viscosity in the solve. (Fluid pairs: fluid_terms.)
-  void store_viscous(std::size_t i, std::size_t j, double r2, double F, double inv_r2e, double factor, Acc& a) const {
+  // A wall's laminar weight for the implicit solve, -m_i (m_j 4
+  // r.gradW/((rho_i+rho_j)(r^2+eta^2))), with (1 + beta) of Morris's extrapolation folded in; with
+  // csr->with_nu also times the fluid particle's own nu, the wall pair's viscosity in the solve.
+  // (Fluid pairs: fluid_terms.)
+  void store_viscous(std::size_t i, std::size_t j, double r2, double F, double inv_r2e,
+                     double factor, Acc& a) const {
     const double nu = csr->with_nu ? out.eta[i] / p.rho[i] : 1.0;
-    store_weight(j, -p.mass[i] * factor * nu * pair::laminar_factor(p.mass[j], 1.0, 1.0 / (p.rho[i] + p.rho[j]), r2, F, inv_r2e), a);
+    store_weight(
+        j,
+        -p.mass[i] * factor * nu *
+            pair::laminar_factor(p.mass[j], 1.0, 1.0 / (p.rho[i] + p.rho[j]), r2, F, inv_r2e),
+        a);
   }
   void store_weight(std::size_t j, double geo, Acc& a) const {
     if constexpr (Extras) {
@@ -500,7 +587,8 @@ struct ForcePass {
   // drho_i/dt's term of neighbour j, from i's density and j's mass and 1/rho
   template <class S>
   S continuity(auto rho_i, auto m_j, auto inv_rho_j, S ur, S F) const {
-    return continuity_grenier ? S(pair::continuity_grenier(rho_i, m_j, inv_rho_j, ur, F)) : S(pair::continuity_classic(m_j, ur, F));
+    return continuity_grenier ? S(pair::continuity_grenier(rho_i, m_j, inv_rho_j, ur, F))
+                              : S(pair::continuity_classic(m_j, ur, F));
   }
   double continuity(std::size_t i, std::size_t j, double ur, double F) const {
     return continuity(p.rho[i], p.mass[j], in.inv_rho[j], ur, F);
@@ -513,7 +601,8 @@ struct ForcePass {
   // Each pair once (core/pair_loop.hpp): between fluid particles both sides' terms from the
   // pair's shared factors (each term is m_j X_ij for i and m_i X_ji for j); with a boundary
   // particle the one-sided terms of the sides that take part.
-  [[gnu::always_inline]] void pair_both(const Side& si, const Neighbour& nb, Acc& ai, Local& li, Acc& aj) const {
+  [[gnu::always_inline]] void pair_both(const Side& si, const Neighbour& nb, Acc& ai, Local& li,
+                                        Acc& aj) const {
     const std::size_t i = si.i, j = nb.j;
     if (si.fluid && p.kind[j] == Kind::Fluid) return fluid_pair(si, nb, ai, li, aj);
     if (wants(i)) one_sided(i, nb, ai, li);
@@ -524,7 +613,8 @@ struct ForcePass {
     }
   }
 
-  [[gnu::always_inline]] void fluid_pair(const Side& si, const Neighbour& nb, Acc& ai, Local& li, Acc& aj) const {
+  [[gnu::always_inline]] void fluid_pair(const Side& si, const Neighbour& nb, Acc& ai, Local& li,
+                                         Acc& aj) const {
     // The time-step data (pair count, the largest sigma and nu) go to i only: every pair is seen
     // by its i, so the pass's maxima are the same, and j's accumulator is not touched for them.
     li.pairs += 2;
@@ -534,8 +624,8 @@ struct ForcePass {
   // A fluid pair's terms for both sides, written once for one pair (S = double) and for the pair
   // loop's lanes (S = Lanes: one-phase Newtonian passes without the extras, kLanes).
   template <class S, class J, class N>
-  [[gnu::always_inline]] void fluid_terms(const Side& si, const J& jd, const N& nb, AccT<S>& ai, LocalT<S>& li,
-                                          AccT<S>& aj) const {
+  [[gnu::always_inline]] void fluid_terms(const Side& si, const J& jd, const N& nb, AccT<S>& ai,
+                                          LocalT<S>& li, AccT<S>& aj) const {
     constexpr bool kOne = std::is_same_v<S, double>;
     constexpr bool kMany = Mix == PhaseMix::Many;
     static_assert(kOne || kLanes);
@@ -547,14 +637,25 @@ struct ForcePass {
     const S mj = jd.mass();
     const S rhoj = jd.rho();
     const S inv_rho_j = jd.inv_rho();
-    if constexpr (FusedSps) vg.gradient_terms(si.volume, S(mj * inv_rho_j), uj - ui, rij, F, ai.grad, aj.grad);
+    if constexpr (FusedSps)
+      vg.gradient_terms(si.volume, S(mj * inv_rho_j), uj - ui, rij, F, ai.grad, aj.grad);
     const S inv_r2e = 1.0 / (r2 + eta2);
     const VecT<kDim, S> uij = ui - uj;
     const S ur = dot(uij, rij);  // = u_ji . r_ji
     const S sig = vabs(ur) * inv_r2e;
     li.sigma = vmax(li.sigma, nb.keep(sig));
-    const PhaseData& pi = [&]() -> const PhaseData& { if constexpr (kMany) return phases[si.phase]; else return phase0; }();
-    const PhaseData& pj = [&]() -> const PhaseData& { if constexpr (kMany) return phases[p.phase[jd.j]]; else return phase0; }();
+    const PhaseData& pi = [&]() -> const PhaseData& {
+      if constexpr (kMany)
+        return phases[si.phase];
+      else
+        return phase0;
+    }();
+    const PhaseData& pj = [&]() -> const PhaseData& {
+      if constexpr (kMany)
+        return phases[p.phase[jd.j]];
+      else
+        return phase0;
+    }();
     const double rhoi = si.rho;
     const double inv_rho_i = si.inv_rho;
     const S inv_rho_ij = inv_rho_i * inv_rho_j;
@@ -565,15 +666,20 @@ struct ForcePass {
     // r_ij per unit neighbour mass, the same for both sides
     S R = 0.0;
     if constexpr (kMany)
-      if (interface) R = pair::interface_term(interface_k, pi.rho0, pj.rho0, si.press, jd.press(), inv_rho_ij);
-    S fr = pressure_grenier ? pair::pressure_factor_grenier(1.0, si.press, jd.press(), inv_rho_ij, R, F)
-                            : pair::pressure_factor(1.0, si.p_rho2, jd.p_rho2(), R, F);
+      if (interface)
+        R = pair::interface_term(interface_k, pi.rho0, pj.rho0, si.press, jd.press(), inv_rho_ij);
+    S fr = pressure_grenier
+               ? pair::pressure_factor_grenier(1.0, si.press, jd.press(), inv_rho_ij, R, F)
+               : pair::pressure_factor(1.0, si.p_rho2, jd.p_rho2(), R, F);
     // pair viscosity (MODEL.md §6); with the implicit update the laminar term of the pairs in its
     // scope is left to Simulation::implicit_viscosity
     double nu_ij;
-    if constexpr (Mix == PhaseMix::OneNewtonian) nu_ij = pi.nu;  // = the mean of two equal values
-    else if constexpr (Mix == PhaseMix::OneHBP) nu_ij = sediment_pair_viscosity(out, i, jd.j);
-    else nu_ij = pair_viscosity(pi, pj, out, conc_in, i, jd.j);
+    if constexpr (Mix == PhaseMix::OneNewtonian)
+      nu_ij = pi.nu;  // = the mean of two equal values
+    else if constexpr (Mix == PhaseMix::OneHBP)
+      nu_ij = sediment_pair_viscosity(out, i, jd.j);
+    else
+      nu_ij = pair_viscosity(pi, pj, out, conc_in, i, jd.j);
     if (!implicit_pair(pi, pj)) {
       if (nu_ij > 0) {  // (an inviscid phase, nu = 0, skips the term)
         const S lam = pair::laminar_factor(1.0, nu_ij, inv_rho_sum, r2, F, inv_r2e);
@@ -581,12 +687,14 @@ struct ForcePass {
         aj.a -= uij * (mi * lam);  // u_ji = -u_ij
       }
     } else if constexpr (kOne) {  // (the same weight in both rows: the system is symmetric)
-      const double geo = -(mi * mj) * pair::laminar_factor(1.0, csr->with_nu ? nu_ij : 1.0, inv_rho_sum, r2, F, inv_r2e);
+      const double geo = -(mi * mj) * pair::laminar_factor(1.0, csr->with_nu ? nu_ij : 1.0,
+                                                           inv_rho_sum, r2, F, inv_r2e);
       store_weight(jd.j, geo, ai);
       store_weight(i, geo, aj);
     }
     li.nu = std::max(li.nu, nu_ij);
-    if constexpr (Fused == FusedSums::StrainConc) ConcSums::add_pair(nb.W, pi.sediment, pj.sediment, ai.conc, aj.conc);
+    if constexpr (Fused == FusedSums::StrainConc)
+      ConcSums::add_pair(nb.W, pi.sediment, pj.sediment, ai.conc, aj.conc);
     if (alpha > 0) {
       const S cij = 0.5 * (si.sound + jd.sound());
       fr += pair::artificial_factor(1.0, alpha, h, cij, 2.0 * inv_rho_sum, ur, F, inv_r2e);
@@ -602,11 +710,14 @@ struct ForcePass {
       const auto& tj = jd.sps();
       const double ri = inv_rho_i;
       const S rj = inv_rho_j;
-      const SymTensorT<S> t{ti.xx * ri + tj.xx * rj, ti.xz * ri + tj.xz * rj, ti.zz * ri + tj.zz * rj};
+      const SymTensorT<S> t{ti.xx * ri + tj.xx * rj, ti.xz * ri + tj.xz * rj,
+                            ti.zz * ri + tj.zz * rj};
       // the yield stress through the pair's mean renormalisation: symmetric in i and j, so the
       // term stays antisymmetric (momentum exact), and a uniform stress has the exact flux
-      if constexpr (kOne) f += t.dot(yield_pair ? mean_renormalised(i, jd.j, rij) : rij) * F;
-      else f += t.dot(rij) * F;
+      if constexpr (kOne)
+        f += t.dot(yield_pair ? mean_renormalised(i, jd.j, rij) : rij) * F;
+      else
+        f += t.dot(rij) * F;
     }
     ai.a += f * mj;
     aj.a -= f * mi;  // r_ji = -r_ij
@@ -677,13 +788,15 @@ struct ForcePass {
         const double Vj = wall_volume(j);
         double fr = -Vj * (out.press[i] + out.press[j]) * in.inv_rho[i] * F;
         if (cfg.artificial_alpha > 0)
-          fr += pair::artificial_factor(Vj * p.rho[i], cfg.artificial_alpha, h, in.sound[i], in.inv_rho[i], ur, F, inv_r2e);
+          fr += pair::artificial_factor(Vj * p.rho[i], cfg.artificial_alpha, h, in.sound[i],
+                                        in.inv_rho[i], ur, F, inv_r2e);
         a.a += rij * fr;
         a.x.drho_wall += p.rho[i] * Vj * ur * F;  // continuity with the moving wall
       }
     }
     if (!dynamic_bc) {
-      if (!extrapolated_bc && p.layer[j] == 0) {  // repulsive force from the wall line (MODEL.md §8)
+      if (!extrapolated_bc &&
+          p.layer[j] == 0) {  // repulsive force from the wall line (MODEL.md §8)
         const Vec& n = p.normal[j];
         const Vec t{{n[1], -n[0]}};
         const double psi = dot(rij, n), xi = dot(rij, t);
@@ -701,14 +814,16 @@ struct ForcePass {
       double fr = pair::pressure_factor(p.mass[j], in.p_rho2[i], in.p_rho2[j], 0.0, F);
       if (cfg.artificial_alpha > 0) {
         const double cij = 0.5 * (in.sound[i] + in.sound[j]);
-        fr += pair::artificial_factor(p.mass[j], cfg.artificial_alpha, h, cij, 2.0 / (rhoi + rhoj), ur, F, inv_r2e);
+        fr += pair::artificial_factor(p.mass[j], cfg.artificial_alpha, h, cij, 2.0 / (rhoi + rhoj),
+                                      ur, F, inv_r2e);
       }
       a.a += rij * fr;
       a.drho += continuity(i, j, ur, F);
     }
     if (p.no_slip[j]) {
       if (!wall_implicit)
-        a.a += (p.vel[i] - uj) * pair::laminar_factor(p.mass[j], nu_i, 1.0 / (p.rho[i] + p.rho[j]), r2, F, inv_r2e);
+        a.a += (p.vel[i] - uj) *
+               pair::laminar_factor(p.mass[j], nu_i, 1.0 / (p.rho[i] + p.rho[j]), r2, F, inv_r2e);
       // a no-slip wall carries the fluid's own yield stress (a mirror, as it carries its density):
       // m_j (tau_i/rho_i^2 + tau_i/rho_i^2) . grad W
       if (yield_divergence && phases[p.phase[i]].sediment)
@@ -723,11 +838,15 @@ struct ForcePass {
     // would otherwise be left in tension).
     out.drho[i] = a.drho;
     if constexpr (Extras) {
-      const bool stretch = a.x.drho_wall < 0 && p.kind[i] == Kind::Fluid && p.rho[i] <= eos[p.phase[i]].rho0;
+      const bool stretch =
+          a.x.drho_wall < 0 && p.kind[i] == Kind::Fluid && p.rho[i] <= eos[p.phase[i]].rho0;
       if (!stretch) out.drho[i] += a.x.drho_wall;
       if (csr) csr->used[i] = static_cast<std::uint32_t>(a.x.k - csr->offset[i]);
     }
-    if (p.kind[i] != Kind::Fluid) { out.acc[i] = Vec{}; return; }
+    if (p.kind[i] != Kind::Fluid) {
+      out.acc[i] = Vec{};
+      return;
+    }
     if constexpr (FusedSps) {  // the next evaluation's shear rate and SPS stress (and C)
       const Tensor2 G = vg.gradient(a.grad);
       out.shear_rate[i] = rheology::shear_rate(G);
@@ -754,7 +873,8 @@ struct ForcePass {
       // (not at a free surface, where div r falls below kDim - 0.5, as Lee et al. 2008 detect it:
       // there the shift would push the particle out of the fluid)
       if constexpr (Extras)
-        if (inv_w_dx > 0 && a.shift.divr > kDim - 0.5) out.xsph[i] -= a.shift.gradc * (cfg.shifting * h * norm(p.vel[i]));
+        if (inv_w_dx > 0 && a.shift.divr > kDim - 0.5)
+          out.xsph[i] -= a.shift.gradc * (cfg.shifting * h * norm(p.vel[i]));
     }
   }
 };
@@ -771,11 +891,17 @@ struct ForcePass {
   if (lagged_rheology_ && p.kind[i] == Kind::Fluid) {
     const PhaseData& ph = phases_[p.phase[i]];
     p.tau_y[i] = ph.sediment ? yield_stress(ph, p, i) : 0.0;
-    p.eta[i] = ph.sediment ? rheology::hbp_viscosity(p.shear_lagged[i], p.tau_y[i], ph.hbp) : ph.nu * p.rho[i];
+    p.eta[i] = ph.sediment ? rheology::hbp_viscosity(p.shear_lagged[i], p.tau_y[i], ph.hbp)
+                           : ph.nu * p.rho[i];
     return;
   }
   p.eta[i] = p.kind[i] == Kind::Fluid ? cfg_.phases[p.phase[i]].nu * p.rho[i] : 0.0;
-  if (p.rheology_fields) { p.conc[i] = 0; p.shear_rate[i] = 0; p.tau_y[i] = 0; p.sps[i] = {}; }
+  if (p.rheology_fields) {
+    p.conc[i] = 0;
+    p.shear_rate[i] = 0;
+    p.tau_y[i] = 0;
+    p.sps[i] = {};
+  }
 }
 
 // Particle i's pressure from the EOS, and its per-particle inputs of the force pass.
@@ -801,14 +927,22 @@ void Simulation::update_rheology(std::uint32_t* neighbours) {
       VelocityGradient vg = velocity_gradient(cfg_, p, phases_);
       vg.yield_moment = !eta_yield_.empty();
       auto run = [&](auto moments) {
-        GradientPass<decltype(moments)::value> g{vg, sps_, cfg_.sps, p, neighbours,
+        GradientPass<decltype(moments)::value> g{vg,
+                                                 sps_,
+                                                 cfg_.sps,
+                                                 p,
+                                                 neighbours,
                                                  eta_yield_.empty() ? nullptr : eta_yield_.data(),
                                                  yield_L_.empty() ? nullptr : yield_L_.data()};
-        if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, g);
-        else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, g);
+        if (serial_)
+          for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, g);
+        else
+          for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, g);
       };
-      if (vg.correct || vg.yield_moment) run(std::true_type{});
-      else run(std::false_type{});
+      if (vg.correct || vg.yield_moment)
+        run(std::true_type{});
+      else
+        run(std::false_type{});
     });
   }
   loop_.each(n, [&](std::size_t i) { rheology_outside_pass1(i); });
@@ -868,41 +1002,75 @@ void Simulation::compute_rates(double /*t*/) {
     const bool extrapolated = cfg_.boundary == BoundaryMethod::Extrapolated;
     if (extrapolated) {
       WallPressurePass w{p, cfg_.gravity + cfg_.body_force, p};
-      if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, w);
-      else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, w);
+      if (serial_)
+        for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, w);
+      else
+        for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, w);
     }
     const VelocityGradient vg = velocity_gradient(cfg_, p, phases_);
-    const double* conc_in = p.rheology_fields ? (lagged_rheology_ ? p.conc_lagged : p.conc).data() : nullptr;
+    const double* conc_in =
+        p.rheology_fields ? (lagged_rheology_ ? p.conc_lagged : p.conc).data() : nullptr;
     auto force_pass_with = [&](auto mix, auto fused, auto extras, auto xsph) {
-      ForcePass<decltype(mix)::value, decltype(fused)::value, decltype(extras)::value, decltype(xsph)::value> f{p, phases_, cfg_, wall_, eos_, pair_in_, p, force_totals_, h, eta2,
-                                          cfg_.diffusion_delta * h * c0_, cfg_.boundary == BoundaryMethod::Dynamic,
-                                          extrapolated, implicit, implicit ? &csr_ : nullptr,
-                                          sps_in, conc_in, vg, sps_, !eta_yield_.empty(), yield_L_.data(),
-                                          cfg_.shifting > 0 ? 1.0 / kernel.W(cfg_.dx) : 0.0};
+      ForcePass<decltype(mix)::value, decltype(fused)::value, decltype(extras)::value,
+                decltype(xsph)::value>
+          f{p,
+            phases_,
+            cfg_,
+            wall_,
+            eos_,
+            pair_in_,
+            p,
+            force_totals_,
+            h,
+            eta2,
+            cfg_.diffusion_delta * h * c0_,
+            cfg_.boundary == BoundaryMethod::Dynamic,
+            extrapolated,
+            implicit,
+            implicit ? &csr_ : nullptr,
+            sps_in,
+            conc_in,
+            vg,
+            sps_,
+            !eta_yield_.empty(),
+            yield_L_.data(),
+            cfg_.shifting > 0 ? 1.0 / kernel.W(cfg_.dx) : 0.0};
       f.lanes_on = lanes_;
-      if (serial_) for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, f);
-      else for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, f);
+      if (serial_)
+        for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, f);
+      else
+        for_each_pair(OpenMPPolicy{}, neighbours_, p.pos, kernel, f);
     };
     const bool extras = force_pass_extras();
     auto force_pass = [&](auto mix, auto fused) {
-      const bool xsph = cfg_.xsph > 0 || cfg_.shifting > 0;  // (shifting's sums are in the XSPH variant)
-      if (extras && xsph) force_pass_with(mix, fused, std::true_type{}, std::true_type{});
-      else if (extras) force_pass_with(mix, fused, std::true_type{}, std::false_type{});
-      else if (xsph) force_pass_with(mix, fused, std::false_type{}, std::true_type{});
-      else force_pass_with(mix, fused, std::false_type{}, std::false_type{});
+      const bool xsph =
+          cfg_.xsph > 0 || cfg_.shifting > 0;  // (shifting's sums are in the XSPH variant)
+      if (extras && xsph)
+        force_pass_with(mix, fused, std::true_type{}, std::true_type{});
+      else if (extras)
+        force_pass_with(mix, fused, std::true_type{}, std::false_type{});
+      else if (xsph)
+        force_pass_with(mix, fused, std::false_type{}, std::true_type{});
+      else
+        force_pass_with(mix, fused, std::false_type{}, std::false_type{});
     };
     using One = std::integral_constant<PhaseMix, PhaseMix::OneNewtonian>;
     using Many = std::integral_constant<PhaseMix, PhaseMix::Many>;
     using NotFused = std::integral_constant<FusedSums, FusedSums::None>;
     using StrainConc = std::integral_constant<FusedSums, FusedSums::StrainConc>;
     auto fused_or_not = [&](auto mix) {
-      if (!fused_sps_) force_pass(mix, NotFused{});
-      else if (cfg_.gradient_correction) force_pass(mix, std::integral_constant<FusedSums, FusedSums::Gradient>{});
-      else force_pass(mix, std::integral_constant<FusedSums, FusedSums::Strain>{});
+      if (!fused_sps_)
+        force_pass(mix, NotFused{});
+      else if (cfg_.gradient_correction)
+        force_pass(mix, std::integral_constant<FusedSums, FusedSums::Gradient>{});
+      else
+        force_pass(mix, std::integral_constant<FusedSums, FusedSums::Strain>{});
     };
     if (phases_.size() == 1 && phases_[0].sediment) {
-      if (lagged_rheology_) force_pass(std::integral_constant<PhaseMix, PhaseMix::OneHBP>{}, StrainConc{});
-      else force_pass(std::integral_constant<PhaseMix, PhaseMix::OneHBP>{}, NotFused{});
+      if (lagged_rheology_)
+        force_pass(std::integral_constant<PhaseMix, PhaseMix::OneHBP>{}, StrainConc{});
+      else
+        force_pass(std::integral_constant<PhaseMix, PhaseMix::OneHBP>{}, NotFused{});
     } else if (phases_.size() == 1) {
       fused_or_not(One{});  // (water: lagged_rheology_ needs a sediment phase)
     } else if (lagged_rheology_) {
@@ -936,22 +1104,27 @@ void Simulation::compute_rates(double /*t*/) {
     atomic_max(cmax_all, c);
     atomic_max(numax_all, nu);
   });
-  const double fmax2 = fmax2_all.load(), cmax = cmax_all.load(), smax = all.sigma, numax = numax_all.load();
+  const double fmax2 = fmax2_all.load(), cmax = cmax_all.load(), smax = all.sigma,
+               numax = numax_all.load();
   const double fmax = std::sqrt(fmax2);
   bounds_.force = fmax > 0 ? std::sqrt(h / fmax) : HUGE_VAL;
   bounds_.courant = h / (cmax + h * smax);
   // The implicit update is stable at any step, but the viscosities it uses lag the velocities
   // (Picard): numerics.implicit_viscous_factor times the explicit bound keeps that lag small.
-  const double visc_factor = cfg_.viscous_update == ViscousUpdate::Implicit ? cfg_.implicit_viscous_factor : 1.0;
+  const double visc_factor =
+      cfg_.viscous_update == ViscousUpdate::Implicit ? cfg_.implicit_viscous_factor : 1.0;
   bounds_.viscous = numax > 0 && visc_factor > 0 ? visc_factor * 0.125 * h * h / numax : HUGE_VAL;
   // The pairs outside the implicit update's scope (between Newtonian phases, whose nu is a
   // constant of each phase) keep the explicit bound itself.
-  if (cfg_.viscous_update == ViscousUpdate::Implicit && cfg_.implicit_scope == ImplicitScope::Sediment)
+  if (cfg_.viscous_update == ViscousUpdate::Implicit &&
+      cfg_.implicit_scope == ImplicitScope::Sediment)
     for (const PhaseData& ph : phases_)
-      if (!ph.sediment && ph.nu > 0) bounds_.viscous = std::min(bounds_.viscous, 0.125 * h * h / ph.nu);
+      if (!ph.sediment && ph.nu > 0)
+        bounds_.viscous = std::min(bounds_.viscous, 0.125 * h * h / ph.nu);
   timings_.pairs += all.pairs;
   ++timings_.evaluations;
-  timings_.rates += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  timings_.rates +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 }
 
 }  // namespace sedsph

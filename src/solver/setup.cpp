@@ -13,19 +13,24 @@ double resolve_sound_speed(const Config& cfg) {
   double hswl = cfg.h_swl;
   if (hswl <= 0) {
     double zmin = HUGE_VAL, zmax = -HUGE_VAL;
-    for (const auto& b : cfg.blocks) { zmin = std::min(zmin, b.min[1]); zmax = std::max(zmax, b.max[1]); }
+    for (const auto& b : cfg.blocks) {
+      zmin = std::min(zmin, b.min[1]);
+      zmax = std::max(zmax, b.max[1]);
+    }
     hswl = zmax - zmin;
   }
   const double c = cfg.sound_coef * std::sqrt(cfg.g() * hswl);
   if (!(c > 0))
-    throw CaseError(cfg.source_file + ": key 'numerics.sound_speed': cannot derive the sound speed from gravity "
+    throw CaseError(cfg.source_file +
+                    ": key 'numerics.sound_speed': cannot derive the sound speed from gravity "
                     "(g = 0): expected numerics.sound_speed > 0");
   return c;
 }
 
 namespace {
 
-void add_wall(Particles& p, const WallConfig& w, std::uint16_t motion, double rho_ref, int dim, const Config& cfg) {
+void add_wall(Particles& p, const WallConfig& w, std::uint16_t motion, double rho_ref, int dim,
+              const Config& cfg) {
   std::vector<Vec> pts = w.points;
   if (w.closed) pts.push_back(pts.front());
   // Sample each segment at a spacing that divides it exactly; vertices are shared.
@@ -41,7 +46,7 @@ void add_wall(Particles& p, const WallConfig& w, std::uint16_t motion, double rh
     const Vec ns_ = seg_normal(s);
     for (int k = 0; k < n; ++k) {
       Vec nrm = ns_;
-      if (k == 0 && s > 0) nrm = seg_normal(s - 1) + ns_;                 // shared vertex
+      if (k == 0 && s > 0) nrm = seg_normal(s - 1) + ns_;  // shared vertex
       if (k == 0 && s == 0 && w.closed) nrm = seg_normal(nseg - 1) + ns_;
       xs.push_back(a + (b - a) * (static_cast<double>(k) / n));
       ns.push_back(nrm * (1.0 / norm(nrm)));
@@ -49,8 +54,12 @@ void add_wall(Particles& p, const WallConfig& w, std::uint16_t motion, double rh
   }
   // The open end of a wall is sampled too, unless periodicity maps it onto the start.
   const double period = cfg.domain.max[0] - cfg.domain.min[0];
-  const bool seam = cfg.periodic_x && std::fabs(std::fabs(pts.back()[0] - pts.front()[0]) - period) < 1e-9 * period;
-  if (!w.closed && !seam) { xs.push_back(pts.back()); ns.push_back(seg_normal(nseg - 1)); }
+  const bool seam = cfg.periodic_x &&
+                    std::fabs(std::fabs(pts.back()[0] - pts.front()[0]) - period) < 1e-9 * period;
+  if (!w.closed && !seam) {
+    xs.push_back(pts.back());
+    ns.push_back(seg_normal(nseg - 1));
+  }
   const double mass = rho_ref * std::pow(w.spacing, dim);
   for (int layer = 0; layer < w.layers; ++layer) {
     for (std::size_t k = 0; k < xs.size(); ++k) {
@@ -84,7 +93,9 @@ void hydrostatic_densities(Particles& p, const Config& cfg, const std::vector<Ta
   const double tol = 1e-6 * cfg.dx;
   const bool compressed = cfg.start_mass == StartMass::Compressed;
   // the density a particle weighs with: its rest density, or with the compressed start its own
-  auto weighing = [&](std::size_t j) { return compressed ? p.rho[j] : cfg.phases[p.phase[j]].rho0; };
+  auto weighing = [&](std::size_t j) {
+    return compressed ? p.rho[j] : cfg.phases[p.phase[j]].rho0;
+  };
   auto own = [&](std::size_t j) { return weighing(j) * g * cfg.dx; };  // weight per unit area
   // The fluid particles of the column around x, as a range of `fluid`.
   auto column = [&](double x) {
@@ -133,23 +144,29 @@ void hydrostatic_densities(Particles& p, const Config& cfg, const std::vector<Ta
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.is_fluid(i)) continue;
     const double xb = p.pos[i][0], zb = p.pos[i][1];
-    auto near = std::lower_bound(fluid.begin(), fluid.end(), xb, [&](std::size_t j, double v) { return p.pos[j][0] < v; });
+    auto near = std::lower_bound(fluid.begin(), fluid.end(), xb,
+                                 [&](std::size_t j, double v) { return p.pos[j][0] < v; });
     double xc = HUGE_VAL;  // x of the nearest fluid particle
     if (near != fluid.end()) xc = p.pos[*near][0];
-    if (near != fluid.begin() && xb - p.pos[*std::prev(near)][0] < std::fabs(xc - xb)) xc = p.pos[*std::prev(near)][0];
+    if (near != fluid.begin() && xb - p.pos[*std::prev(near)][0] < std::fabs(xc - xb))
+      xc = p.pos[*std::prev(near)][0];
     if (!(std::fabs(xc - xb) <= 3.0 * cfg.dx + tol)) continue;
     const auto [lo, hi] = column(std::fabs(xc - xb) < 0.5 * cfg.dx ? xb : xc);
     double weight = 0, zlow = HUGE_VAL, rho_low = 0;
     for (auto it = lo; it != hi; ++it) {
       const std::size_t j = *it;
       if (p.pos[j][1] > zb) weight += own(j);
-      if (p.pos[j][1] < zlow) { zlow = p.pos[j][1]; rho_low = weighing(j); }
+      if (p.pos[j][1] < zlow) {
+        zlow = p.pos[j][1];
+        rho_low = weighing(j);
+      }
     }
     const double below = zlow - 0.5 * cfg.dx - zb;
     if (below > 0) weight += rho_low * g * below;
     p.rho[i] = eos[p.phase[i]].density(weight);
     p.rho0[i] = p.rho[i];
-    if (compressed) p.mass[i] = p.rho[i] * std::pow(p.spacing[i], kDim);  // as the fluid's: m/rho is its cell
+    if (compressed)
+      p.mass[i] = p.rho[i] * std::pow(p.spacing[i], kDim);  // as the fluid's: m/rho is its cell
   }
 }
 
@@ -176,7 +193,8 @@ Particles create_particles(const Config& cfg, const std::vector<TaitEOS>& eos) {
       }
   }
   for (std::size_t w = 0; w < cfg.walls.size(); ++w)
-    add_wall(p, cfg.walls[w], cfg.walls[w].moving ? static_cast<std::uint16_t>(w + 1) : 0, cfg.phases[0].rho0, kDim, cfg);
+    add_wall(p, cfg.walls[w], cfg.walls[w].moving ? static_cast<std::uint16_t>(w + 1) : 0,
+             cfg.phases[0].rho0, kDim, cfg);
   for (std::size_t i = 0; i < p.size(); ++i) p.id[i] = static_cast<std::uint32_t>(i);
   if (cfg.hydrostatic_init) hydrostatic_densities(p, cfg, eos);
   p.shrink_to_fit();

@@ -24,9 +24,12 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 const char* to_string(DtLimit l) {
   switch (l) {
-    case DtLimit::Force: return "force";
-    case DtLimit::Courant: return "courant";
-    default: return "viscous";
+    case DtLimit::Force:
+      return "force";
+    case DtLimit::Courant:
+      return "courant";
+    default:
+      return "viscous";
   }
 }
 
@@ -38,8 +41,14 @@ Simulation::Simulation(const Config& cfg) : cfg_(cfg) {
 }
 
 Simulation::Simulation(const Config& cfg, Particles saved, const SolverResume& r)
-    : cfg_(cfg), p_(std::move(saved)), time_(r.time), dt_(r.dt), steps_(r.step), limit_(r.limit),
-      escaped_(r.escaped), initial_fluid_(r.initial_fluid) {
+    : cfg_(cfg),
+      p_(std::move(saved)),
+      time_(r.time),
+      dt_(r.dt),
+      steps_(r.step),
+      limit_(r.limit),
+      escaped_(r.escaped),
+      initial_fluid_(r.initial_fluid) {
   c0_ = resolve_sound_speed(cfg_);
   for (const auto& ph : cfg_.phases) eos_.emplace_back(ph.rho0, c0_);
   for (std::size_t i = 0; i < p_.size(); ++i)
@@ -51,13 +60,17 @@ Simulation::Simulation(const Config& cfg, Particles saved, const SolverResume& r
 // Shared set-up; a restart takes its counters from the checkpoint, so the rates evaluated here
 // are exactly those the uninterrupted run had at the same state.
 void Simulation::init(bool fresh) {
-  neighbours_ = NeighbourList(cfg_.domain, cfg_.support(), kNeighbourSkin * cfg_.support(), cfg_.periodic_x);
+  neighbours_ =
+      NeighbourList(cfg_.domain, cfg_.support(), kNeighbourSkin * cfg_.support(), cfg_.periodic_x);
   phases_ = phase_data(cfg_);
   wall_.h = cfg_.h();
   // eps(z) of the repulsive force: by default the still-water level is the top of the fluid
   // blocks and the still depth their height, as SPHysics sets them from h_SWL.
   double zmin = HUGE_VAL, zmax = -HUGE_VAL;
-  for (const auto& b : cfg_.blocks) { zmin = std::min(zmin, b.min[1]); zmax = std::max(zmax, b.max[1]); }
+  for (const auto& b : cfg_.blocks) {
+    zmin = std::min(zmin, b.min[1]);
+    zmax = std::max(zmax, b.max[1]);
+  }
   // Without gravity there is no still-water level: eps(z) = 1.
   wall_.swl = std::isnan(cfg_.swl) ? (cfg_.g() > 0 ? zmax : NAN) : cfg_.swl;
   wall_.still_depth = cfg_.still_depth > 0 ? cfg_.still_depth : zmax - zmin;
@@ -71,12 +84,15 @@ void Simulation::init(bool fresh) {
   for (const auto& ph : cfg_.phases) any_sediment |= ph.is_sediment();
   // With numerics.sps_stress = "lagged" (water only) the force pass sums the gradient instead and
   // each evaluation uses the SPS stress of the one before it.
-  const bool lagged = cfg_.sps_stress == SpsStress::Lagged || cfg_.velocity_gradient == GradientTiming::Lagged;
+  const bool lagged =
+      cfg_.sps_stress == SpsStress::Lagged || cfg_.velocity_gradient == GradientTiming::Lagged;
   fused_sps_ = cfg_.sps && lagged && !any_sediment;
-  // With a sediment phase, numerics.velocity_gradient = "lagged" lags the whole rheology the same way.
+  // With a sediment phase, numerics.velocity_gradient = "lagged" lags the whole rheology the same
+  // way.
   lagged_rheology_ = any_sediment && cfg_.velocity_gradient == GradientTiming::Lagged;
   need_gradient_ = ((cfg_.sps && !fused_sps_) || any_sediment) && !lagged_rheology_;
-  lanes_force_ = cfg_.phases.size() == 1 && !any_sediment && !cfg_.periodic_x && !force_pass_extras();
+  lanes_force_ =
+      cfg_.phases.size() == 1 && !any_sediment && !cfg_.periodic_x && !force_pass_extras();
   p_.keep_rheology_fields(cfg_.sps || any_sediment);
   lagged_sps_ = fused_sps_ || (lagged_rheology_ && cfg_.sps);
   p_.keep_lagged_sps(lagged_sps_);
@@ -124,7 +140,8 @@ void Simulation::rebuild_neighbours() {
   // columns: tiles took 1.047x their time on Spinewine dx = 0.005, docs/PERFORMANCE.md, eighth
   // session)
   neighbours_.set_tile_cells(lanes_force_ ? NeighbourList::kTileCells : 0);
-  neighbours_.sort_and_build(p_.pos, sort, !serial_, &wall_flag_, lanes_only ? &wall_flag_ : nullptr);
+  neighbours_.sort_and_build(p_.pos, sort, !serial_, &wall_flag_,
+                             lanes_only ? &wall_flag_ : nullptr);
   neighbours_stale_ = false;
   ++timings_.list_builds;
   if (cfg_.viscous_update == ViscousUpdate::Implicit && !need_gradient_) size_rows_from_list();
@@ -171,13 +188,20 @@ double Simulation::next_dt(const TimeStepBounds& b, DtLimit& limit) const {
   const double f = cfg_.cfl * b.force, c = cfg_.cfl * b.courant, v = b.viscous;
   double dt = f;
   limit = DtLimit::Force;
-  if (c < dt) { dt = c; limit = DtLimit::Courant; }
-  if (v < dt) { dt = v; limit = DtLimit::Viscous; }
+  if (c < dt) {
+    dt = c;
+    limit = DtLimit::Courant;
+  }
+  if (v < dt) {
+    dt = v;
+    limit = DtLimit::Viscous;
+  }
   return dt;
 }
 
 // Prescribed motion: wall particles move with their wall's velocity while it is active.
-[[gnu::always_inline]] inline void Simulation::move_boundary(std::size_t i, double t_from, double t_to) {
+[[gnu::always_inline]] inline void Simulation::move_boundary(std::size_t i, double t_from,
+                                                             double t_to) {
   if (p_.kind[i] != Kind::Boundary || p_.motion[i] == 0) return;
   const WallConfig& w = cfg_.walls[p_.motion[i] - 1];
   const double a = std::clamp(t_from, w.start_time, w.stop_time);
@@ -189,16 +213,19 @@ double Simulation::next_dt(const TimeStepBounds& b, DtLimit& limit) const {
 
 // (the per-particle updates and checks inline: they run in update_and_check's loop)
 // Fluid particles outside the domain box are removed and counted (DualSPHysics's "excluded").
-[[gnu::always_inline]] inline bool Simulation::escapes(std::size_t i) const { return p_.kind[i] == Kind::Fluid && !cfg_.domain.contains(p_.pos[i]); }
+[[gnu::always_inline]] inline bool Simulation::escapes(std::size_t i) const {
+  return p_.kind[i] == Kind::Fluid && !cfg_.domain.contains(p_.pos[i]);
+}
 
 [[gnu::always_inline]] inline bool Simulation::finite_state(std::size_t i) const {
-  return std::isfinite(p_.pos[i][0]) && std::isfinite(p_.pos[i][1]) && std::isfinite(p_.vel[i][0]) &&
-         std::isfinite(p_.vel[i][1]) && std::isfinite(p_.rho[i]);
+  return std::isfinite(p_.pos[i][0]) && std::isfinite(p_.pos[i][1]) &&
+         std::isfinite(p_.vel[i][0]) && std::isfinite(p_.vel[i][1]) && std::isfinite(p_.rho[i]);
 }
 
 [[gnu::always_inline]] inline bool Simulation::bad_state(std::size_t i) const {
   return p_.kind[i] == Kind::Fluid &&
-         (!finite_state(i) || std::fabs(p_.rho[i] / eos_[p_.phase[i]].rho0 - 1.0) > cfg_.density_band);
+         (!finite_state(i) ||
+          std::fabs(p_.rho[i] / eos_[p_.phase[i]].rho0 - 1.0) > cfg_.density_band);
 }
 
 // update(i) for every particle, and in the same pass the checks of the state it leaves: the
@@ -245,7 +272,9 @@ double Simulation::step() {
   const bool implicit = cfg_.viscous_update == ViscousUpdate::Implicit;
   const double t0 = time_;
   auto start = [&](std::size_t i) __attribute__((always_inline)) {
-    p.pos0[i] = p.pos[i]; p.vel0[i] = p.vel[i]; p.rho0[i] = p.rho[i];
+    p.pos0[i] = p.pos[i];
+    p.vel0[i] = p.vel[i];
+    p.rho0[i] = p.rho[i];
     keep_lagged(i);  // the lagged SPS stress and rheology: the last evaluation's
     if (p.kind[i] == Kind::Fluid) p.vel[i] = p.vel0[i] + p.acc[i] * (0.5 * dt);
   };
@@ -267,12 +296,18 @@ double Simulation::step() {
       solve();
       update_and_check(then, check_state);
     } else {
-      update_and_check([&](std::size_t i) __attribute__((always_inline)) { first(i); then(i); }, check_state);
+      update_and_check(
+          [&](std::size_t i) __attribute__((always_inline)) {
+            first(i);
+            then(i);
+          },
+          check_state);
     }
   };
   // The half-step velocities get their viscous part too (with the start-of-step viscosities), so
   // that the half-step shear rates, and the viscosities from them, are those of a viscous flow.
-  stages(start, predict, [&] { implicit_viscosity(0.5 * dt, 0); }, false);
+  stages(
+      start, predict, [&] { implicit_viscosity(0.5 * dt, 0); }, false);
   compute_rates(t0 + 0.5 * dt);
   TimeStepBounds b1 = bounds_;
   auto kick = [&](std::size_t i) __attribute__((always_inline)) {
@@ -295,13 +330,16 @@ double Simulation::step() {
   ++steps_;
   // The laminar term taken implicitly over the whole step, at the half-step configuration, with
   // numerics.implicit_picard re-evaluations of the viscosities from the solved velocities.
-  stages(kick, correct, [&] { implicit_viscosity(dt, cfg_.implicit_picard); }, true);
+  stages(
+      kick, correct, [&] { implicit_viscosity(dt, cfg_.implicit_picard); }, true);
   compute_rates(time_);
   // SPHysics2D takes the smaller of the bounds found in the evaluations of the step.
-  TimeStepBounds bmin{std::min({b0.force, b1.force, bounds_.force}), std::min({b0.courant, b1.courant, bounds_.courant}),
+  TimeStepBounds bmin{std::min({b0.force, b1.force, bounds_.force}),
+                      std::min({b0.courant, b1.courant, bounds_.courant}),
                       std::min({b0.viscous, b1.viscous, bounds_.viscous})};
   dt_ = next_dt(bmin, limit_);
-  timings_.integration += seconds_since(t_step) - (timings_.neighbours + timings_.rates + timings_.viscous - before);
+  timings_.integration +=
+      seconds_since(t_step) - (timings_.neighbours + timings_.rates + timings_.viscous - before);
   if (!(dt_ >= cfg_.dt_min)) {
     // Name the particle that sets the limiting bound (the force pass noted the Courant and
     // viscous ones; the force one is found only now: this is the failure path).
@@ -309,12 +347,16 @@ double Simulation::step() {
     if (limit_ == DtLimit::Force) {
       double worst_value = -1;
       for (std::size_t i = 0; i < p.size(); ++i)
-        if (p.is_fluid(i) && norm(p.acc[i]) > worst_value) { worst_value = norm(p.acc[i]); worst = i; }
+        if (p.is_fluid(i) && norm(p.acc[i]) > worst_value) {
+          worst_value = norm(p.acc[i]);
+          worst = i;
+        }
     }
     std::ostringstream os;
-    os << "time step collapsed: dt = " << dt_ << " s < checks.dt_min = " << cfg_.dt_min << " s at step " << steps_
-       << ", t = " << time_ << " s (limited by the " << to_string(limit_) << " bound, set by particle " << p.id[worst]
-       << " (phase " << cfg_.phases[p.phase[worst]].name << ") at (" << p.pos[worst][0] << ", " << p.pos[worst][1]
+    os << "time step collapsed: dt = " << dt_ << " s < checks.dt_min = " << cfg_.dt_min
+       << " s at step " << steps_ << ", t = " << time_ << " s (limited by the " << to_string(limit_)
+       << " bound, set by particle " << p.id[worst] << " (phase "
+       << cfg_.phases[p.phase[worst]].name << ") at (" << p.pos[worst][0] << ", " << p.pos[worst][1]
        << "), |u| = " << norm(p.vel[worst]) << ")";
     BlowUp e(os.str());
     e.particle = worst;
@@ -333,8 +375,9 @@ void Simulation::remove_flagged_escapes(std::size_t count) {
   escaped_ += count;
   if (initial_fluid_ && static_cast<double>(escaped_) > cfg_.max_escape_fraction * initial_fluid_) {
     std::ostringstream os;
-    os << escaped_ << " fluid particles (" << 100.0 * escaped_ / initial_fluid_ << " %) have left the domain by t = "
-       << time_ << " s, more than checks.max_escape_fraction = " << cfg_.max_escape_fraction;
+    os << escaped_ << " fluid particles (" << 100.0 * escaped_ / initial_fluid_
+       << " %) have left the domain by t = " << time_
+       << " s, more than checks.max_escape_fraction = " << cfg_.max_escape_fraction;
     throw BlowUp(os.str());
   }
 }
@@ -345,7 +388,10 @@ void Simulation::validate_state() const {
   std::atomic<std::size_t> first{n};
   loop_.ranges(n, [&](std::size_t b, std::size_t e) {
     for (std::size_t i = b; i < e; ++i)
-      if (bad_state(i)) { atomic_min(first, i); return; }  // (the first of its range)
+      if (bad_state(i)) {
+        atomic_min(first, i);
+        return;
+      }  // (the first of its range)
   });
   if (first.load() < n) report_bad_state(first.load());
 }
@@ -354,9 +400,10 @@ void Simulation::report_bad_state(std::size_t i) const {
   const double r = p_.rho[i] / eos_[p_.phase[i]].rho0;
   const bool finite_i = finite_state(i);
   std::ostringstream os;
-  os << (finite_i ? "density out of band" : "non-finite value") << " at step " << steps_ << ", t = " << time_
-     << " s: particle " << p_.id[i] << " (phase " << cfg_.phases[p_.phase[i]].name << ") at (" << p_.pos[i][0]
-     << ", " << p_.pos[i][1] << ") has rho = " << p_.rho[i] << " (rho/rho0 = " << r << "), |u| = " << norm(p_.vel[i]);
+  os << (finite_i ? "density out of band" : "non-finite value") << " at step " << steps_
+     << ", t = " << time_ << " s: particle " << p_.id[i] << " (phase "
+     << cfg_.phases[p_.phase[i]].name << ") at (" << p_.pos[i][0] << ", " << p_.pos[i][1]
+     << ") has rho = " << p_.rho[i] << " (rho/rho0 = " << r << "), |u| = " << norm(p_.vel[i]);
   if (finite_i) os << "; checks.density_band = " << cfg_.density_band;
   BlowUp e(os.str());
   e.particle = i;
@@ -367,7 +414,10 @@ Stats Simulation::stats() const {
   Stats s;
   s.mass_per_phase.assign(cfg_.phases.size(), 0.0);
   for (std::size_t i = 0; i < p_.size(); ++i) {
-    if (p_.kind[i] != Kind::Fluid) { ++s.boundary; continue; }
+    if (p_.kind[i] != Kind::Fluid) {
+      ++s.boundary;
+      continue;
+    }
     ++s.fluid;
     const double u2 = norm2(p_.vel[i]);
     s.kinetic_energy += 0.5 * p_.mass[i] * u2;

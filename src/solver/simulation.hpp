@@ -82,7 +82,11 @@ struct PairInputs {
   // The SPS stress / rho the force pass reads, one array per component, for the pair loop's
   // lanes (which then load kLanes particles' values with one load each; sized only then).
   std::vector<double> sps_xx, sps_xz, sps_zz;
-  void resize(std::size_t n) { inv_rho.resize(n); p_rho2.resize(n); sound.resize(n); }
+  void resize(std::size_t n) {
+    inv_rho.resize(n);
+    p_rho2.resize(n);
+    sound.resize(n);
+  }
 };
 
 struct TimeStepBounds {
@@ -91,16 +95,22 @@ struct TimeStepBounds {
 
 // One thread's share of a force pass's reductions over the fluid particles (own cache line).
 struct alignas(64) ForceTotals {
-  double sigma = 0;  // largest max_j |u_ij.r_ij|/(r^2+eta^2)
+  double sigma = 0;     // largest max_j |u_ij.r_ij|/(r^2+eta^2)
   double courant = -1;  // largest c_i + h sigma_i (sigma_i over the pairs that i sees first)
   double viscous = -1;  // largest pair kinematic viscosity nu_i (as sigma_i; -1: no fluid particle)
   std::size_t courant_at = 0, viscous_at = 0;  // the first particle (in index order) with each
   std::uint64_t pairs = 0;  // pairs evaluated, counted from each side that takes part
   void note_courant(double v, std::size_t i) {
-    if (v > courant || (v == courant && i < courant_at)) { courant = v; courant_at = i; }
+    if (v > courant || (v == courant && i < courant_at)) {
+      courant = v;
+      courant_at = i;
+    }
   }
   void note_viscous(double v, std::size_t i) {
-    if (v > viscous || (v == viscous && i < viscous_at)) { viscous = v; viscous_at = i; }
+    if (v > viscous || (v == viscous && i < viscous_at)) {
+      viscous = v;
+      viscous_at = i;
+    }
   }
 };
 
@@ -176,7 +186,7 @@ class Simulation {
   Config cfg_;
   Particles p_;
   NeighbourList neighbours_;
-  bool neighbours_stale_ = true;  // particles removed since the last build
+  bool neighbours_stale_ = true;         // particles removed since the last build
   std::vector<std::uint8_t> wall_flag_;  // boundary particles: no pass needs a wall-wall pair
   std::vector<TaitEOS> eos_;
   RepulsiveWall wall_;
@@ -195,7 +205,8 @@ class Simulation {
   // The force pass carries the implicit update's rows, shifting's sums or the extrapolated walls'
   // continuity (its Extras: no lanes).
   bool force_pass_extras() const {
-    return cfg_.viscous_update == ViscousUpdate::Implicit || cfg_.boundary == BoundaryMethod::Extrapolated || cfg_.shifting > 0;
+    return cfg_.viscous_update == ViscousUpdate::Implicit ||
+           cfg_.boundary == BoundaryMethod::Extrapolated || cfg_.shifting > 0;
   }
   bool need_gradient_ = false;  // pass 1 runs (SPS of the current evaluation, or sediment)
   bool fused_sps_ = false;      // the force pass sums the gradient for the lagged SPS stress
@@ -207,7 +218,10 @@ class Simulation {
   // and after its half step).
   void keep_lagged(std::size_t i) {
     if (lagged_sps_) p_.sps_lagged[i] = p_.sps[i];
-    if (lagged_rheology_) { p_.shear_lagged[i] = p_.shear_rate[i]; p_.conc_lagged[i] = p_.conc[i]; }
+    if (lagged_rheology_) {
+      p_.shear_lagged[i] = p_.shear_rate[i];
+      p_.conc_lagged[i] = p_.conc[i];
+    }
   }
   // The implicit rows' capacity from the neighbour list (when no gradient pass counts the
   // neighbours): at each rebuild, every listed pair.
@@ -221,7 +235,8 @@ class Simulation {
   // particles that set the Courant and viscous bounds, for the collapsed-step diagnostic.
   std::vector<ForceTotals> force_totals_;
   std::size_t courant_at_ = 0, viscous_at_ = 0;
-  std::vector<double> eta_yield_;  // numerics.yield_term = "stress_divergence": the yield part of eta
+  std::vector<double>
+      eta_yield_;  // numerics.yield_term = "stress_divergence": the yield part of eta
   std::vector<SymTensor> yield_L_;  // ... and the renormalisation of its divergence
   // implicit viscous solve: neighbour counts, unknown mask, rows, conjugate-gradient vectors
   std::vector<std::uint32_t> neighbour_count_;

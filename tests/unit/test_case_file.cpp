@@ -104,7 +104,8 @@ TEST(CaseFile, LaggedSpsStressWithSedimentNamesLineAndKey) {
 // explicit stability bound.
 TEST(CaseFile, YieldStressDivergenceWithImplicitUpdateNamesLineAndKey) {
   std::string t = kGood;
-  t.replace(t.find("dx = 0.01"), 9, "dx = 0.01\nviscous_update = \"implicit\"\nyield_term = \"stress_divergence\"");
+  t.replace(t.find("dx = 0.01"), 9,
+            "dx = 0.01\nviscous_update = \"implicit\"\nyield_term = \"stress_divergence\"");
   const std::string e = error_of(t);
   EXPECT_NE(e.find("case.toml:10"), std::string::npos) << e;
   EXPECT_NE(e.find("numerics.yield_term"), std::string::npos) << e;
@@ -131,7 +132,8 @@ TEST(CaseFile, ResolvedConfigurationRoundTrips) {
 // the renormalised gradient is refused with the key's line.
 TEST(CaseFile, LaggedGradientWithCorrectionNamesLineAndKey) {
   std::string t = kGood;
-  t.replace(t.find("dx = 0.01"), 9, "dx = 0.01\nvelocity_gradient = \"lagged\"\ngradient_correction = true");
+  t.replace(t.find("dx = 0.01"), 9,
+            "dx = 0.01\nvelocity_gradient = \"lagged\"\ngradient_correction = true");
   t.replace(t.find("rho0 = 1000.0"), 13, "rho0 = 1000.0\nrheology = \"hbp\"");
   const std::string e = error_of(t);
   EXPECT_NE(e.find("case.toml:9"), std::string::npos) << e;

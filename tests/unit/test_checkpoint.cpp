@@ -12,8 +12,8 @@ namespace {
 Particles sample(std::size_t n) {
   Particles p;
   for (std::size_t i = 0; i < n; ++i)
-    p.push(Vec{{0.1 * i, 0.2 + 1e-17 * i}}, Vec{{-1.0 * i, 3.0}}, 1000 + i, 0.01, i % 3 ? Kind::Fluid : Kind::Boundary,
-           static_cast<std::uint8_t>(i % 2));
+    p.push(Vec{{0.1 * i, 0.2 + 1e-17 * i}}, Vec{{-1.0 * i, 3.0}}, 1000 + i, 0.01,
+           i % 3 ? Kind::Fluid : Kind::Boundary, static_cast<std::uint8_t>(i % 2));
   p.motion[1] = 2;
   p.normal[2] = Vec{{0.0, 1.0}};
   p.pos0[3] = Vec{{5.0, 6.0}};
@@ -21,8 +21,16 @@ Particles sample(std::size_t n) {
 }
 RunState state() {
   RunState s;
-  s.time = 0.123456789012345; s.dt = 1.5e-5; s.step = 4242; s.escaped = 3; s.initial_fluid = 77;
-  s.ke_peak = 2.5; s.next_frame = 0.2; s.next_row = 0.13; s.next_checkpoint = 1.0; s.series_rows = 12;
+  s.time = 0.123456789012345;
+  s.dt = 1.5e-5;
+  s.step = 4242;
+  s.escaped = 3;
+  s.initial_fluid = 77;
+  s.ke_peak = 2.5;
+  s.next_frame = 0.2;
+  s.next_row = 0.13;
+  s.next_checkpoint = 1.0;
+  s.series_rows = 12;
   s.frames = {{0.0, "frames/frame_00000.vtu"}, {0.1, "frames/frame_00001.vtu"}};
   s.config_fingerprint = "[run]\nname = 'x'\n";
   return s;
@@ -58,9 +66,9 @@ TEST(Checkpoint, RoundTripIsExact) {
   EXPECT_EQ(checkpoint_bytes(c.particles, c.state), b);  // and back to the same bytes
 }
 
-// The optional state fields (the lagged SPS stress and rheology, the background pressure, the wall geometry)
-// are saved with the cases that keep them, and left out (their memory freed) by the others: both
-// round trips restore the flags and the fields.
+// The optional state fields (the lagged SPS stress and rheology, the background pressure, the wall
+// geometry) are saved with the cases that keep them, and left out (their memory freed) by the
+// others: both round trips restore the flags and the fields.
 TEST(Checkpoint, OptionalFieldsSavedOnlyWhereKept) {
   Particles with = sample(20);
   for (std::size_t i = 0; i < with.size(); ++i) {
@@ -102,7 +110,8 @@ TEST(Checkpoint, OptionalFieldsSavedOnlyWhereKept) {
   const std::string bytes = checkpoint_bytes(without, state());
   // each left-out field: its length and its data
   EXPECT_EQ(checkpoint_bytes(with, state()).size(),
-            bytes.size() + 8 * 8 + 20 * (sizeof(SymTensor) + sizeof(double) + 2 * sizeof(Vec) + 4 * sizeof(double)));
+            bytes.size() + 8 * 8 +
+                20 * (sizeof(SymTensor) + sizeof(double) + 2 * sizeof(Vec) + 4 * sizeof(double)));
   const Checkpoint b = parse_checkpoint(bytes, "mem");
   EXPECT_FALSE(b.particles.lagged_sps);
   EXPECT_FALSE(b.particles.background);
@@ -165,7 +174,8 @@ TEST(Checkpoint, EveryFlippedByteIsDetected) {
 
 TEST(Checkpoint, TruncatedOrForeignFilesAreRefused) {
   const std::string b = checkpoint_bytes(sample(5), state());
-  for (std::size_t len : {std::size_t{0}, std::size_t{7}, std::size_t{20}, b.size() / 2, b.size() - 1})
+  for (std::size_t len :
+       {std::size_t{0}, std::size_t{7}, std::size_t{20}, b.size() / 2, b.size() - 1})
     EXPECT_THROW(parse_checkpoint(b.substr(0, len), "mem"), CheckpointError) << len;
   EXPECT_THROW(parse_checkpoint(std::string(200, 'x'), "mem"), CheckpointError);
   EXPECT_THROW(read_checkpoint("/nonexistent/ckpt.bin"), CheckpointError);

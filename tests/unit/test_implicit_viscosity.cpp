@@ -28,9 +28,11 @@ gravity = [0.0, 0.0]
 [numerics]
 dx = 0.02
 sound_speed = 10.0
-viscous_update = ")" + update + R"("
+viscous_update = ")" +
+                  update + R"("
 implicit_tolerance = 1e-12
-implicit_scope = ")" + scope + R"("
+implicit_scope = ")" +
+                  scope + R"("
 [[phase]]
 name = "water"
 rho0 = 1000.0
@@ -39,7 +41,8 @@ nu = 1e-3
 name = "sand"
 rheology = "hbp"
 rho0 = 1900.0
-mu0 = )" + std::to_string(sand_mu0) + R"(
+mu0 = )" + std::to_string(sand_mu0) +
+                  R"(
 n = 1.0
 m = 100.0
 friction_angle = 30.0
@@ -48,7 +51,8 @@ phase = "water"
 min = [0.0, 0.0]
 max = [0.5, 1.0]
 [[fluid]]
-phase = ")" + second_phase + R"("
+phase = ")" + second_phase +
+                  R"("
 min = [0.5, 0.0]
 max = [1.0, 1.0]
 )";
@@ -64,7 +68,9 @@ TEST(ImplicitViscosity, ConservesMomentumAndDissipates) {
   for (std::size_t i = 0; i < p.size(); ++i) p.vel[i] = Vec{{u(rng), u(rng)}};
   sim.compute_rates(0.0);
   auto momentum = [&](Vec& m, double& scale, double& ke) {
-    m = Vec{}; scale = 0; ke = 0;
+    m = Vec{};
+    scale = 0;
+    ke = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
       m += p.vel[i] * p.mass[i];
       scale += p.mass[i] * norm(p.vel[i]);
@@ -74,15 +80,19 @@ TEST(ImplicitViscosity, ConservesMomentumAndDissipates) {
   Vec m0, m1;
   double s0, s1, ke0, ke1;
   momentum(m0, s0, ke0);
-  // dt nu/h^2 = 1.5 for the water and ~40 for the sand (mu0 = 50 Pa s): far beyond the explicit 0.125
+  // dt nu/h^2 = 1.5 for the water and ~40 for the sand (mu0 = 50 Pa s): far beyond the explicit
+  // 0.125
   sim.implicit_viscosity(1.0, 1);
   momentum(m1, s1, ke1);
   for (int c = 0; c < kDim; ++c) EXPECT_NEAR(m1[c], m0[c], 1e-9 * s0) << "component " << c;
   // backward Euler on a symmetric positive semi-definite operator never adds kinetic energy
   EXPECT_LT(ke1, ke0);
-  for (std::size_t i = 0; i < p.size(); ++i) ASSERT_TRUE(std::isfinite(p.vel[i][0]) && std::isfinite(p.vel[i][1]));
-  std::printf("one implicit step, dt nu_sand/h^2 ~ 40: kinetic energy %.1f -> %.1f J/m, momentum change %.1e of sum m|u|\n",
-              ke0, ke1, std::max(std::fabs(m1[0] - m0[0]), std::fabs(m1[1] - m0[1])) / s0);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    ASSERT_TRUE(std::isfinite(p.vel[i][0]) && std::isfinite(p.vel[i][1]));
+  std::printf(
+      "one implicit step, dt nu_sand/h^2 ~ 40: kinetic energy %.1f -> %.1f J/m, momentum change "
+      "%.1e of sum m|u|\n",
+      ke0, ke1, std::max(std::fabs(m1[0] - m0[0]), std::fabs(m1[1] - m0[1])) / s0);
 }
 
 TEST(ImplicitViscosity, EigenmodeDecaysByTheBackwardEulerFactorOfTheExplicitRate) {
@@ -100,7 +110,9 @@ TEST(ImplicitViscosity, EigenmodeDecaysByTheBackwardEulerFactorOfTheExplicitRate
   Simulation im(patch("water", "implicit"));
   wave(im);
   im.compute_rates(0.0);
-  const double nu = 1e-3, dt = 0.5 / (nu * k * k);  // dt lambda = 0.5: dt nu/h^2 = 1.2, ten times the explicit bound
+  const double nu = 1e-3,
+               dt = 0.5 /
+                    (nu * k * k);  // dt lambda = 0.5: dt nu/h^2 = 1.2, ten times the explicit bound
   const std::vector<Vec> before = im.particles().vel;
   im.implicit_viscosity(dt, 0);
   double worst_factor = 0, worst_rate = 0;
@@ -118,9 +130,12 @@ TEST(ImplicitViscosity, EigenmodeDecaysByTheBackwardEulerFactorOfTheExplicitRate
   }
   ASSERT_GT(n, 50);
   EXPECT_LT(worst_factor, 1e-3) << "implicit factor vs 1/(1 + dt lambda_explicit)";
-  EXPECT_LT(worst_rate, 0.05) << "explicit Morris rate vs nu k^2 (k h = " << k * ex.config().h() << ")";
-  std::printf("eigenmode k h = %.3f: explicit rate / (nu k^2) within %.2f %%, implicit factor within %.1e of 1/(1+dt lambda)\n",
-              k * ex.config().h(), 100 * worst_rate, worst_factor);
+  EXPECT_LT(worst_rate, 0.05) << "explicit Morris rate vs nu k^2 (k h = " << k * ex.config().h()
+                              << ")";
+  std::printf(
+      "eigenmode k h = %.3f: explicit rate / (nu k^2) within %.2f %%, implicit factor within %.1e "
+      "of 1/(1+dt lambda)\n",
+      k * ex.config().h(), 100 * worst_rate, worst_factor);
 }
 
 // numerics.implicit_scope = "sediment": the pairs between water particles keep their laminar term
@@ -143,7 +158,9 @@ TEST(ImplicitViscosity, SedimentScopeKeepsWaterPairsExplicit) {
   const Particles& pe = ex.particles();
   const Particles& p = im.particles();
   const double reach = 2 * im.config().h();  // the kernel's support
-  auto far_water = [&](std::size_t i) { return p.is_fluid(i) && p.phase[i] == 0 && p.pos[i][0] < 0.5 - reach - 1e-9; };
+  auto far_water = [&](std::size_t i) {
+    return p.is_fluid(i) && p.phase[i] == 0 && p.pos[i][0] < 0.5 - reach - 1e-9;
+  };
   double amax = 0;
   for (std::size_t i = 0; i < p.size(); ++i) amax = std::max(amax, norm(pe.acc[i]));
   int n_far = 0, n_sand_differs = 0;
@@ -151,7 +168,8 @@ TEST(ImplicitViscosity, SedimentScopeKeepsWaterPairsExplicit) {
     ASSERT_EQ(p.id[i], pe.id[i]);
     if (far_water(i)) {
       ++n_far;
-      for (int c = 0; c < kDim; ++c) EXPECT_NEAR(p.acc[i][c], pe.acc[i][c], 1e-12 * amax) << "water particle " << i;
+      for (int c = 0; c < kDim; ++c)
+        EXPECT_NEAR(p.acc[i][c], pe.acc[i][c], 1e-12 * amax) << "water particle " << i;
     } else if (p.is_fluid(i) && p.phase[i] == 1 && norm(p.acc[i] - pe.acc[i]) > 1e-6 * amax) {
       ++n_sand_differs;  // the sand's laminar term left to the solve
     }
@@ -177,9 +195,11 @@ TEST(ImplicitViscosity, SedimentScopeKeepsWaterPairsExplicit) {
   }
   for (int c = 0; c < kDim; ++c) EXPECT_NEAR(m1[c], m0[c], 1e-9 * s0) << "component " << c;
   EXPECT_LT(ke1, ke0);
-  std::printf("implicit_scope = sediment: %d water particles away from the sand with the explicit forces to 1e-12, "
-              "%d sand particles without their laminar term; one solve: kinetic energy %.1f -> %.1f J/m\n",
-              n_far, n_sand_differs, ke0, ke1);
+  std::printf(
+      "implicit_scope = sediment: %d water particles away from the sand with the explicit forces "
+      "to 1e-12, "
+      "%d sand particles without their laminar term; one solve: kinetic energy %.1f -> %.1f J/m\n",
+      n_far, n_sand_differs, ke0, ke1);
 }
 
 // numerics.velocity_gradient = "lagged": the force pass sums the velocity gradient and the
@@ -226,7 +246,8 @@ TEST(ImplicitViscosity, LaggedRheologyOfTheSameVelocitiesIsTheCurrentOne) {
     EXPECT_NEAR(pb.shear_lagged[i], pa.shear_rate[i], 1e-12 * gmax) << "particle " << i;
     EXPECT_NEAR(pb.conc_lagged[i], pa.conc[i], 1e-12) << "particle " << i;
     EXPECT_NEAR(pb.eta[i], pa.eta[i], 1e-12 * emax) << "particle " << i;
-    for (int c = 0; c < kDim; ++c) EXPECT_NEAR(pb.acc[i][c], pa.acc[i][c], 1e-12 * amax) << "particle " << i;
+    for (int c = 0; c < kDim; ++c)
+      EXPECT_NEAR(pb.acc[i][c], pa.acc[i][c], 1e-12 * amax) << "particle " << i;
     sand += pa.phase[i] == 1;
     interface += pa.conc[i] > 0.05 && pa.conc[i] < 0.95;
   }
@@ -240,6 +261,9 @@ TEST(ImplicitViscosity, LaggedRheologyOfTheSameVelocitiesIsTheCurrentOne) {
     diff = std::max(diff, norm(pa.vel[i] - pb.vel[i]));
   }
   EXPECT_LT(diff, 1e-9 * umax);
-  std::printf("lagged rheology: %d sand, %d interface particles; after one solve the velocities differ by %.2e of the "
-              "largest\n", sand, interface, diff / umax);
+  std::printf(
+      "lagged rheology: %d sand, %d interface particles; after one solve the velocities differ by "
+      "%.2e of the "
+      "largest\n",
+      sand, interface, diff / umax);
 }

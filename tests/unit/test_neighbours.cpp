@@ -1,12 +1,11 @@
 // The neighbour-list pair loop visits exactly the pairs of the O(N^2) brute force (STYLE.md §5),
 // also after the particles have moved, as long as the list says it is valid.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <omp.h>
-
 #include <random>
 #include <set>
 
@@ -18,7 +17,9 @@ using namespace sedsph;
 namespace {
 struct Collect {
   std::vector<std::set<std::uint32_t>>& out;
-  struct Acc { std::set<std::uint32_t> s; };
+  struct Acc {
+    std::set<std::uint32_t> s;
+  };
   bool wants(std::size_t) const { return true; }
   Acc begin(std::size_t) const { return {}; }
   void pair(std::size_t, const Neighbour& nb, Acc& a) const { a.s.insert(nb.j); }
@@ -27,7 +28,9 @@ struct Collect {
 // The same through the lists (a symmetric pass: each pair once, into both sides).
 struct CollectBoth {
   std::vector<std::set<std::uint32_t>>& out;
-  struct Acc { std::set<std::uint32_t> s; };
+  struct Acc {
+    std::set<std::uint32_t> s;
+  };
   bool wants(std::size_t) const { return true; }
   Acc begin(std::size_t) const { return {}; }
   void pair_both(std::size_t i, const Neighbour& nb, Acc& ai, Acc& aj) const {
@@ -59,7 +62,8 @@ void sort_and_build(NeighbourList& list, std::vector<Vec>& pos, bool parallel,
 
 // The list's pairs (a symmetric pass) and the cells' (a one-sided one, which gathers) against
 // the brute force's for the same positions.
-void expect_brute_force_pairs(const NeighbourList& list, const std::vector<Vec>& pos, bool periodic) {
+void expect_brute_force_pairs(const NeighbourList& list, const std::vector<Vec>& pos,
+                              bool periodic) {
   std::vector<std::set<std::uint32_t>> fast(pos.size()), gathered(pos.size()), brute(pos.size());
   for_each_pair(OpenMPPolicy{}, list, pos, CollectBoth{fast});
   for_each_pair(OpenMPPolicy{}, list, pos, Collect{gathered});
@@ -71,7 +75,7 @@ void expect_brute_force_pairs(const NeighbourList& list, const std::vector<Vec>&
     pairs += brute[i].size();
   }
   EXPECT_GT(pairs, pos.size() * 10);  // the test is not vacuous
-  if (periodic) {  // some pairs must cross the periodic seam
+  if (periodic) {                     // some pairs must cross the periodic seam
     bool seam = false;
     for (std::size_t i = 0; i < pos.size() && !seam; ++i)
       for (auto j : brute[i]) seam |= std::fabs(pos[i][0] - pos[j][0]) > 0.5;
@@ -107,10 +111,12 @@ void moved(bool periodic) {
   expect_brute_force_pairs(list, pos, periodic);
   for_each_pair_brute_force(list, pos, Collect{after});
   EXPECT_NE(before, after);  // the motion changed who is a neighbour of whom
-  for (std::size_t i = 0; i < pos.size(); ++i) ASSERT_TRUE(list.holds(i, pos[i])) << "particle " << i;
+  for (std::size_t i = 0; i < pos.size(); ++i)
+    ASSERT_TRUE(list.holds(i, pos[i])) << "particle " << i;
   pos[17][1] += 0.502 * skin;  // one particle beyond skin/2: no longer valid
   EXPECT_FALSE(list.valid(pos));
-  for (std::size_t i = 0; i < pos.size(); ++i) EXPECT_EQ(list.holds(i, pos[i]), i != 17) << "particle " << i;
+  for (std::size_t i = 0; i < pos.size(); ++i)
+    EXPECT_EQ(list.holds(i, pos[i]), i != 17) << "particle " << i;
   pos.pop_back();  // another set of particles: not valid either
   EXPECT_FALSE(list.valid(pos));
 }
@@ -123,30 +129,49 @@ struct KernelSums {
   const std::vector<Vec>& pos;
   std::vector<double>& w;
   std::vector<Vec>& g;
-  struct Acc { double w = 0; Vec g; };
-  struct Side { std::size_t i; double x; };
+  struct Acc {
+    double w = 0;
+    Vec g;
+  };
+  struct Side {
+    std::size_t i;
+    double x;
+  };
   bool wants(std::size_t) const { return true; }
   Acc begin(std::size_t) const { return {}; }
   Side context(std::size_t i) const requires WithContext { return {i, pos[i][0]}; }
   void pair_both(const Side& si, const Neighbour& nb, Acc& ai, Acc& aj) const requires WithContext {
-    ai.w += nb.W * pos[nb.j][0]; aj.w += nb.W * si.x;
-    ai.g += nb.rij * nb.F; aj.g -= nb.rij * nb.F;
+    ai.w += nb.W * pos[nb.j][0];
+    aj.w += nb.W * si.x;
+    ai.g += nb.rij * nb.F;
+    aj.g -= nb.rij * nb.F;
   }
-  void pair_both(std::size_t i, const Neighbour& nb, Acc& ai, Acc& aj) const requires(!WithContext) {
-    ai.w += nb.W * pos[nb.j][0]; aj.w += nb.W * pos[i][0];
-    ai.g += nb.rij * nb.F; aj.g -= nb.rij * nb.F;
+  void pair_both(std::size_t i, const Neighbour& nb, Acc& ai, Acc& aj) const
+      requires(!WithContext) {
+    ai.w += nb.W * pos[nb.j][0];
+    aj.w += nb.W * pos[i][0];
+    ai.g += nb.rij * nb.F;
+    aj.g -= nb.rij * nb.F;
   }
-  void end(std::size_t i, Acc& a) const { w[i] = a.w; g[i] = a.g; }
+  void end(std::size_t i, Acc& a) const {
+    w[i] = a.w;
+    g[i] = a.g;
+  }
 };
 
-struct Sums { std::vector<double> w; std::vector<Vec> g; };
+struct Sums {
+  std::vector<double> w;
+  std::vector<Vec> g;
+};
 template <bool WithContext = false>
 Sums kernel_sums(const NeighbourList& list, const std::vector<Vec>& pos, bool brute) {
   Sums s{std::vector<double>(pos.size()), std::vector<Vec>(pos.size())};
   const CubicSplineKernel kernel(0.025);  // support 0.05
   const KernelSums<WithContext> sums{pos, s.w, s.g};
-  if (brute) for_each_pair_brute_force(list, pos, kernel, sums);
-  else for_each_pair(OpenMPPolicy{}, list, pos, kernel, sums);
+  if (brute)
+    for_each_pair_brute_force(list, pos, kernel, sums);
+  else
+    for_each_pair(OpenMPPolicy{}, list, pos, kernel, sums);
   return s;
 }
 
@@ -175,27 +200,29 @@ void expect_sums(const Sums& one, const Sums& two, const Sums& brute) {
 // the bits of the one without.
 TEST(NeighbourList, SymmetricInteractionEqualsBruteForceAndIgnoresThreads) {
   for (bool periodic : {false, true})
-  for (int tiles : {0, NeighbourList::kTileCells}) {  // whole stripes, and tiles (NeighbourList::set_tile_cells)
-    auto pos = random_set(5);
-    NeighbourList list(kBox, 0.05, 0.005, periodic);
-    list.set_tile_cells(tiles);
-    sort_and_build(list, pos, true);
-    const Sums brute = kernel_sums(list, pos, true);
-    const int threads = omp_get_max_threads();
-    omp_set_num_threads(1);
-    const Sums one = kernel_sums(list, pos, false);
-    omp_set_num_threads(2);
-    const Sums two = kernel_sums(list, pos, false);
-    const Sums with_context = kernel_sums<true>(list, pos, false);  // (on 2 threads)
-    const Sums brute_context = kernel_sums<true>(list, pos, true);
-    omp_set_num_threads(threads);
-    for (std::size_t i = 0; i < pos.size(); ++i) {  // the same operations: the same bits
-      EXPECT_EQ(with_context.w[i], two.w[i]);
-      EXPECT_EQ(with_context.g[i][0], two.g[i][0]);
-      EXPECT_EQ(brute_context.w[i], brute.w[i]);
+    for (int tiles :
+         {0,
+          NeighbourList::kTileCells}) {  // whole stripes, and tiles (NeighbourList::set_tile_cells)
+      auto pos = random_set(5);
+      NeighbourList list(kBox, 0.05, 0.005, periodic);
+      list.set_tile_cells(tiles);
+      sort_and_build(list, pos, true);
+      const Sums brute = kernel_sums(list, pos, true);
+      const int threads = omp_get_max_threads();
+      omp_set_num_threads(1);
+      const Sums one = kernel_sums(list, pos, false);
+      omp_set_num_threads(2);
+      const Sums two = kernel_sums(list, pos, false);
+      const Sums with_context = kernel_sums<true>(list, pos, false);  // (on 2 threads)
+      const Sums brute_context = kernel_sums<true>(list, pos, true);
+      omp_set_num_threads(threads);
+      for (std::size_t i = 0; i < pos.size(); ++i) {  // the same operations: the same bits
+        EXPECT_EQ(with_context.w[i], two.w[i]);
+        EXPECT_EQ(with_context.g[i][0], two.g[i][0]);
+        EXPECT_EQ(brute_context.w[i], brute.w[i]);
+      }
+      expect_sums(one, two, brute);
     }
-    expect_sums(one, two, brute);
-  }
 }
 
 namespace {
@@ -209,9 +236,15 @@ struct LaneSums {
   long* lanes_calls;
   static constexpr bool kLanes = true;
   template <class S>
-  struct AccT { S w = 0; VecT<kDim, S> g; };
+  struct AccT {
+    S w = 0;
+    VecT<kDim, S> g;
+  };
   using Acc = AccT<double>;
-  struct Side { std::size_t i; double x; };
+  struct Side {
+    std::size_t i;
+    double x;
+  };
   struct Local {};
   using LaneLocal = Local;
   bool lanes() const { return true; }
@@ -220,32 +253,48 @@ struct LaneSums {
   Acc begin(std::size_t) const { return {}; }
   Side context(std::size_t i) const { return {i, pos[i][0]}; }
   template <class A, class F>
-  static void for_each_field(A& a, F&& f) { f(a.w); f(a.g[0]); f(a.g[1]); }
+  static void for_each_field(A& a, F&& f) {
+    f(a.w);
+    f(a.g[0]);
+    f(a.g[1]);
+  }
   const Vec* lane_view() const { return pos.data(); }
   void pair_both(const Side& si, const Neighbour& nb, Acc& ai, Local&, Acc& aj) const {
-    ai.w += nb.W * pos[nb.j][0]; aj.w += nb.W * si.x;
-    ai.g += nb.rij * nb.F; aj.g -= nb.rij * nb.F;
+    ai.w += nb.W * pos[nb.j][0];
+    aj.w += nb.W * si.x;
+    ai.g += nb.rij * nb.F;
+    aj.g -= nb.rij * nb.F;
   }
   void finish(const Side&, const Local&) const {}
   void merge(Local&, const LaneLocal&) const {}
-  LaneMask pair_lanes(const Vec* view, const Side& si, LaneNeighbour& nb, AccT<Lanes>& ai, LaneLocal&, AccT<Lanes>& aj) const {
+  LaneMask pair_lanes(const Vec* view, const Side& si, LaneNeighbour& nb, AccT<Lanes>& ai,
+                      LaneLocal&, AccT<Lanes>& aj) const {
     if (lanes_calls) ++*lanes_calls;  // (counted on 1 thread only)
-    const LaneMask left = nb.in && Lanes([&](int l) { return static_cast<double>((nb.k + static_cast<std::size_t>(l)) % 5); }) == 0.0;
+    const LaneMask left =
+        nb.in && Lanes([&](int l) {
+                   return static_cast<double>((nb.k + static_cast<std::size_t>(l)) % 5);
+                 }) == 0.0;
     nb.in = nb.in && !left;
     nb.F = nb.keep(nb.F);
     nb.W = nb.keep(nb.W);
     const Lanes xj = load_vec_lanes(view, nb.k, nb.count)[0];
-    ai.w += nb.W * xj; aj.w += nb.W * si.x;
-    ai.g += nb.rij * nb.F; aj.g -= nb.rij * nb.F;
+    ai.w += nb.W * xj;
+    aj.w += nb.W * si.x;
+    ai.g += nb.rij * nb.F;
+    aj.g -= nb.rij * nb.F;
     return left;
   }
-  void end(std::size_t i, Acc& a) const { w[i] = a.w; g[i] = a.g; }
+  void end(std::size_t i, Acc& a) const {
+    w[i] = a.w;
+    g[i] = a.g;
+  }
 };
 }  // namespace
 
 namespace {
 // A copy of a list, rebuilt with lists for the particles i % every == which only.
-NeighbourList partial(const NeighbourList& full, const std::vector<Vec>& pos, std::size_t every, std::size_t which) {
+NeighbourList partial(const NeighbourList& full, const std::vector<Vec>& pos, std::size_t every,
+                      std::size_t which) {
   NeighbourList part = full;
   std::vector<std::uint8_t> listed(pos.size());
   for (std::size_t i = 0; i < pos.size(); ++i) listed[i] = i % every == which;
@@ -316,14 +365,17 @@ TEST(NeighbourList, PartialListsHoldTheListedParticlesOnly) {
     const auto* q = part.indices().data();
     const std::vector<std::uint32_t> a(f + full.list_begin()[i], f + full.list_end()[i]);
     const std::vector<std::uint32_t> b(q + part.list_begin()[i], q + part.list_end()[i]);
-    if (i % 3 == 0) EXPECT_EQ(a, b) << "particle " << i;
-    else EXPECT_TRUE(b.empty()) << "particle " << i;
+    if (i % 3 == 0)
+      EXPECT_EQ(a, b) << "particle " << i;
+    else
+      EXPECT_TRUE(b.empty()) << "particle " << i;
     entries += b.size();
   }
   EXPECT_GT(entries, 1000u);
   const CubicSplineKernel kernel(0.025);
   Sums s{std::vector<double>(pos.size()), std::vector<Vec>(pos.size())};
-  EXPECT_THROW(for_each_pair(OpenMPPolicy{}, part, pos, kernel, KernelSums<false>{pos, s.w, s.g}), std::logic_error);
+  EXPECT_THROW(for_each_pair(OpenMPPolicy{}, part, pos, kernel, KernelSums<false>{pos, s.w, s.g}),
+               std::logic_error);
 }
 
 // With passive particles (walls), their pairs with each other are left out, no other pair.
@@ -341,8 +393,10 @@ TEST(NeighbourList, LeavesOutPairsOfTwoPassiveParticles) {
   for (std::size_t i = 0; i < pos.size(); ++i) {
     std::set<std::uint32_t> expected;
     for (auto j : brute[i]) {
-      if (passive[i] && passive[j]) ++left_out;
-      else expected.insert(j);
+      if (passive[i] && passive[j])
+        ++left_out;
+      else
+        expected.insert(j);
     }
     EXPECT_EQ(fast[i], expected) << "particle " << i;
   }
@@ -391,74 +445,77 @@ TEST(NeighbourList, ValidityAllowsForSinglePrecisionBuildPositions) {
 // reached twice (the colouring is needed, the check not vacuous). Whole stripes too.
 TEST(NeighbourList, TilesOfOneColourNeverReachOneParticle) {
   for (bool periodic : {false, true})
-  for (int tile_cells : {NeighbourList::kTileCells, 0}) {
-    std::mt19937 rng(13);
-    std::uniform_real_distribution<double> ux(0.0, 0.6), uz(0.0, 2.0);
-    std::vector<Vec> pos(6000);
-    for (auto& p : pos) p = Vec{{ux(rng), uz(rng)}};
-    const Box box{Vec{{0.0, 0.0}}, Vec{{0.6, 2.0}}};
-    NeighbourList list(box, 0.05, 0.005, periodic);
-    list.set_tile_cells(tile_cells);
-    sort_and_build(list, pos, true);
-    const NeighbourGrid& grid = list.grid();
-    const auto& start = grid.cell_start();
-    const auto& tile = list.tile_starts();
-    const auto& cells = list.tile_cells();
-    const std::size_t tiles = tile.size() - 1;
-    ASSERT_EQ(cells.size(), tile.size());
-    ASSERT_EQ(tile.front(), 0u);
-    ASSERT_EQ(tile.back(), pos.size());
-    std::vector<int> colour_of(tiles, -1);
-    for (int c = 0; c < kColours; ++c)
-      for (const std::uint32_t t : list.colour_tiles(c)) {
-        ASSERT_LT(t, tiles);
-        EXPECT_EQ(colour_of[t], -1) << "tile " << t << " in two colours";
-        colour_of[t] = c;
-      }
-    std::size_t coloured = 0;
-    for (std::size_t t = 0; t < tiles; ++t) {
-      EXPECT_EQ(tile[t], start[cells[t]]);
-      EXPECT_LE(tile[t], tile[t + 1]);
-      EXPECT_EQ(colour_of[t] >= 0, tile[t] < tile[t + 1]) << "tile " << t << ": coloured iff it holds particles";
-      coloured += colour_of[t] >= 0;
-    }
-    // (about 10 columns of 36 cells; with periodic x, 36 rows, whose tiles are whole rows)
-    EXPECT_GT(coloured, periodic ? 30u : tile_cells ? 40u : 9u);
-    // the particles tile t writes to
-    auto reached = [&](std::size_t t) {
-      std::vector<std::uint32_t> r;
-      for (std::uint32_t i = tile[t]; i < tile[t + 1]; ++i) {
-        r.push_back(i);
-        for (std::uint32_t k = list.list_begin()[i]; k < list.list_end()[i]; ++k) r.push_back(list.indices()[k]);
-      }
-      if (!periodic)  // (the lanes run on columns only)
-        for (std::uint32_t c = cells[t]; c < cells[t + 1]; ++c) {
-          const int cx = grid.cell_x(static_cast<int>(c)), cz = grid.cell_z(static_cast<int>(c));
-          auto add_cell = [&](int x, int z) {
-            if (x >= grid.cells_x() || z < 0 || z >= grid.cells_z()) return;
-            const int d = grid.cell_index(x, z);
-            for (std::uint32_t j = start[d]; j < start[d + 1]; ++j) r.push_back(j);
-          };
-          add_cell(cx, cz + 1);
-          for (int dz = -1; dz <= 1; ++dz) add_cell(cx + 1, cz + dz);
+    for (int tile_cells : {NeighbourList::kTileCells, 0}) {
+      std::mt19937 rng(13);
+      std::uniform_real_distribution<double> ux(0.0, 0.6), uz(0.0, 2.0);
+      std::vector<Vec> pos(6000);
+      for (auto& p : pos) p = Vec{{ux(rng), uz(rng)}};
+      const Box box{Vec{{0.0, 0.0}}, Vec{{0.6, 2.0}}};
+      NeighbourList list(box, 0.05, 0.005, periodic);
+      list.set_tile_cells(tile_cells);
+      sort_and_build(list, pos, true);
+      const NeighbourGrid& grid = list.grid();
+      const auto& start = grid.cell_start();
+      const auto& tile = list.tile_starts();
+      const auto& cells = list.tile_cells();
+      const std::size_t tiles = tile.size() - 1;
+      ASSERT_EQ(cells.size(), tile.size());
+      ASSERT_EQ(tile.front(), 0u);
+      ASSERT_EQ(tile.back(), pos.size());
+      std::vector<int> colour_of(tiles, -1);
+      for (int c = 0; c < kColours; ++c)
+        for (const std::uint32_t t : list.colour_tiles(c)) {
+          ASSERT_LT(t, tiles);
+          EXPECT_EQ(colour_of[t], -1) << "tile " << t << " in two colours";
+          colour_of[t] = c;
         }
-      return r;
-    };
-    std::size_t uncoloured_clashes = 0;
-    std::vector<long> by_any(pos.size(), -1);
-    for (int c = 0; c < kColours; ++c) {
-      std::vector<long> by(pos.size(), -1);
-      for (const std::uint32_t t : list.colour_tiles(c))
-        for (const std::uint32_t j : reached(t)) {
-          EXPECT_TRUE(by[j] == -1 || by[j] == static_cast<long>(t))
-              << "particle " << j << " reached by tiles " << by[j] << " and " << t << " of colour " << c;
-          by[j] = t;
-          if (by_any[j] != -1 && by_any[j] != static_cast<long>(t)) ++uncoloured_clashes;
-          by_any[j] = t;
+      std::size_t coloured = 0;
+      for (std::size_t t = 0; t < tiles; ++t) {
+        EXPECT_EQ(tile[t], start[cells[t]]);
+        EXPECT_LE(tile[t], tile[t + 1]);
+        EXPECT_EQ(colour_of[t] >= 0, tile[t] < tile[t + 1])
+            << "tile " << t << ": coloured iff it holds particles";
+        coloured += colour_of[t] >= 0;
+      }
+      // (about 10 columns of 36 cells; with periodic x, 36 rows, whose tiles are whole rows)
+      EXPECT_GT(coloured, periodic ? 30u : tile_cells ? 40u : 9u);
+      // the particles tile t writes to
+      auto reached = [&](std::size_t t) {
+        std::vector<std::uint32_t> r;
+        for (std::uint32_t i = tile[t]; i < tile[t + 1]; ++i) {
+          r.push_back(i);
+          for (std::uint32_t k = list.list_begin()[i]; k < list.list_end()[i]; ++k)
+            r.push_back(list.indices()[k]);
         }
+        if (!periodic)  // (the lanes run on columns only)
+          for (std::uint32_t c = cells[t]; c < cells[t + 1]; ++c) {
+            const int cx = grid.cell_x(static_cast<int>(c)), cz = grid.cell_z(static_cast<int>(c));
+            auto add_cell = [&](int x, int z) {
+              if (x >= grid.cells_x() || z < 0 || z >= grid.cells_z()) return;
+              const int d = grid.cell_index(x, z);
+              for (std::uint32_t j = start[d]; j < start[d + 1]; ++j) r.push_back(j);
+            };
+            add_cell(cx, cz + 1);
+            for (int dz = -1; dz <= 1; ++dz) add_cell(cx + 1, cz + dz);
+          }
+        return r;
+      };
+      std::size_t uncoloured_clashes = 0;
+      std::vector<long> by_any(pos.size(), -1);
+      for (int c = 0; c < kColours; ++c) {
+        std::vector<long> by(pos.size(), -1);
+        for (const std::uint32_t t : list.colour_tiles(c))
+          for (const std::uint32_t j : reached(t)) {
+            EXPECT_TRUE(by[j] == -1 || by[j] == static_cast<long>(t))
+                << "particle " << j << " reached by tiles " << by[j] << " and " << t
+                << " of colour " << c;
+            by[j] = t;
+            if (by_any[j] != -1 && by_any[j] != static_cast<long>(t)) ++uncoloured_clashes;
+            by_any[j] = t;
+          }
+      }
+      EXPECT_GT(uncoloured_clashes, 100u) << "periodic " << periodic << ", tiles of " << tile_cells;
     }
-    EXPECT_GT(uncoloured_clashes, 100u) << "periodic " << periodic << ", tiles of " << tile_cells;
-  }
 }
 
 // With ordered cells each cell's particles come in increasing z (the column's axis), so that a
@@ -473,7 +530,8 @@ TEST(NeighbourGrid, OrderedCellsAreSortedAlongTheColumn) {
   const auto& start = grid.cell_start();
   int steps_up = 0;
   for (int cx = 0; cx < grid.cells_x(); ++cx)
-    for (std::uint32_t k = start[grid.cell_index(cx, 0)] + 1; k < start[grid.cell_index(cx, grid.cells_z() - 1) + 1]; ++k) {
+    for (std::uint32_t k = start[grid.cell_index(cx, 0)] + 1;
+         k < start[grid.cell_index(cx, grid.cells_z() - 1) + 1]; ++k) {
       EXPECT_LE(pos[order[k - 1]][1], pos[order[k]][1]) << "column " << cx << ", entry " << k;
       steps_up += pos[order[k - 1]][1] < pos[order[k]][1];
     }

@@ -66,7 +66,8 @@ void check_linear_gradient(bool corrected, double tol) {
   for (int field = 0; field < 2; ++field) {
     const double a = 0.7;
     for (std::size_t i = 0; i < p.size(); ++i)
-      p.vel[i] = field == 0 ? Vec{{a * p.pos[i][1], 0.0}} : Vec{{a * p.pos[i][0], -a * p.pos[i][1]}};
+      p.vel[i] =
+          field == 0 ? Vec{{a * p.pos[i][1], 0.0}} : Vec{{a * p.pos[i][0], -a * p.pos[i][1]}};
     sim.compute_rates(0.0);
     const double expect = field == 0 ? a : 2 * a;
     int checked = 0;
@@ -87,10 +88,14 @@ void check_linear_gradient(bool corrected, double tol) {
 }  // namespace
 
 // With the renormalised gradient, exact (round-off) for a linear field in the interior.
-TEST(Operators, CorrectedVelocityGradientOfLinearFieldIsExact) { check_linear_gradient(true, 1e-10); }
+TEST(Operators, CorrectedVelocityGradientOfLinearFieldIsExact) {
+  check_linear_gradient(true, 1e-10);
+}
 // The paper's uncorrected gradient is off by the lattice sum of the cubic-spline gradient at
 // h = 1.3 dx: sum_j V_j r_ji (x) grad W = -1.0105 I, a 1.05 % error (and no more).
-TEST(Operators, UncorrectedVelocityGradientWithinLatticeError) { check_linear_gradient(false, 0.011); }
+TEST(Operators, UncorrectedVelocityGradientWithinLatticeError) {
+  check_linear_gradient(false, 0.011);
+}
 
 namespace {
 void perturb(Simulation& sim, unsigned seed) {
@@ -141,8 +146,10 @@ TEST(Operators, InviscidWaterSkipsLaminarTermAndConservesMomentum) {
   ref.rebuild_neighbours();
   ref.compute_rates(0.0);
   for (std::size_t i = 0; i < sim.particles().size(); ++i) {
-    EXPECT_NEAR(sim.particles().acc[i][0], ref.particles().acc[i][0], 1e-12 * (1.0 + std::fabs(ref.particles().acc[i][0])));
-    EXPECT_NEAR(sim.particles().acc[i][1], ref.particles().acc[i][1], 1e-12 * (1.0 + std::fabs(ref.particles().acc[i][1])));
+    EXPECT_NEAR(sim.particles().acc[i][0], ref.particles().acc[i][0],
+                1e-12 * (1.0 + std::fabs(ref.particles().acc[i][0])));
+    EXPECT_NEAR(sim.particles().acc[i][1], ref.particles().acc[i][1],
+                1e-12 * (1.0 + std::fabs(ref.particles().acc[i][1])));
   }
 }
 
@@ -157,8 +164,9 @@ TEST(Operators, WaterSedimentPairForcesConserveMomentum) {
 // divergence and the renormalised velocity gradient (exact for linear fields).
 namespace {
 Config yield_divergence_patch(const std::string& mu0, const std::string& m) {
-  const std::string bingham = "\n[[phase]]\nname = \"sand\"\nrheology = \"hbp\"\nrho0 = 1900.0\nmu0 = " + mu0 +
-                              "\nn = 1.0\nm = " + m + "\nyield_stress = 20.0\nfriction_angle = 0.0\n";
+  const std::string bingham =
+      "\n[[phase]]\nname = \"sand\"\nrheology = \"hbp\"\nrho0 = 1900.0\nmu0 = " + mu0 +
+      "\nn = 1.0\nm = " + m + "\nyield_stress = 20.0\nfriction_angle = 0.0\n";
   return patch(bingham, "gradient_correction = true\nyield_term = \"stress_divergence\"");
 }
 }  // namespace
@@ -179,7 +187,9 @@ TEST(Operators, YieldStressDivergenceCarriesTheYieldStressAndConservesMomentum) 
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec& x = p.pos[i];
     const double margin = 2.0 * cfg.support();
-    if (p.phase[i] != 1 || x[0] < 0.5 + margin || x[0] > 1.0 - margin || x[1] < margin || x[1] > 1.0 - margin) continue;
+    if (p.phase[i] != 1 || x[0] < 0.5 + margin || x[0] > 1.0 - margin || x[1] < margin ||
+        x[1] > 1.0 - margin)
+      continue;
     EXPECT_NEAR(p.sps[i].xz * p.rho[i], tau, 1e-9 * tau);
     EXPECT_NEAR(p.sps[i].xx, 0.0, 1e-9 * tau);
     EXPECT_DOUBLE_EQ(p.eta[i], 0.5);
@@ -205,7 +215,9 @@ TEST(Operators, YieldStressDivergenceIsExactForALinearStressOnALattice) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec& x = p.pos[i];
     const double margin = 2.0 * cfg.support();
-    if (p.phase[i] != 1 || x[0] < 0.5 + margin || x[0] > 1.0 - margin || x[1] < margin || x[1] > 1.0 - margin) continue;
+    if (p.phase[i] != 1 || x[0] < 0.5 + margin || x[0] > 1.0 - margin || x[1] < margin ||
+        x[1] > 1.0 - margin)
+      continue;
     const double dtau_dz = ty * 2.0 * m * c * std::exp(-2.0 * m * c * x[1]);
     EXPECT_NEAR(p.acc[i][0], dtau_dz / p.rho[i], 1e-3 * dtau_dz / p.rho[i]) << "at z = " << x[1];
     ++checked;
@@ -230,7 +242,10 @@ TEST(Operators, ShiftingIsZeroOnALatticeAndPushesADisplacedParticleBack) {
     if (x[0] < margin || x[0] > 1.0 - margin || x[1] < margin || x[1] > 1.0 - margin) continue;
     EXPECT_LT(norm(p.xsph[i]), 1e-12 * 0.5) << "at " << x[0] << "," << x[1];
     const double d = norm(x - Vec{{0.5, 0.5}});
-    if (d < best) { best = d; centre = i; }
+    if (d < best) {
+      best = d;
+      centre = i;
+    }
   }
   const std::uint32_t id = p.id[centre];
   p.pos[centre] += Vec{{0.2 * dx, 0.0}};
@@ -274,7 +289,8 @@ TEST(Operators, LaggedSpsStressIsTheGradientPassStressOfTheEvaluationBefore) {
     const std::string opts = std::string("sps = true\nartificial_viscosity = 0.1") + correction;
     Simulation current(patch("", opts));
     perturb(current, 4);
-    Simulation lagged(parse_case(to_toml(current.config()), "resolved.toml", {"numerics.sps_stress=\"lagged\""}));
+    Simulation lagged(
+        parse_case(to_toml(current.config()), "resolved.toml", {"numerics.sps_stress=\"lagged\""}));
     lagged.particles() = current.particles();
     lagged.rebuild_neighbours();
     current.compute_rates(0.0);
@@ -282,7 +298,8 @@ TEST(Operators, LaggedSpsStressIsTheGradientPassStressOfTheEvaluationBefore) {
     const Particles& a = current.particles();
     Particles& b = lagged.particles();
     double scale = 0;
-    for (const auto& t : a.sps) scale = std::max({scale, std::fabs(t.xx), std::fabs(t.xz), std::fabs(t.zz)});
+    for (const auto& t : a.sps)
+      scale = std::max({scale, std::fabs(t.xx), std::fabs(t.xz), std::fabs(t.zz)});
     ASSERT_GT(scale, 0.0);
     for (std::size_t i = 0; i < a.size(); ++i) {
       EXPECT_NEAR(b.sps[i].xx, a.sps[i].xx, 1e-12 * scale);
@@ -290,7 +307,8 @@ TEST(Operators, LaggedSpsStressIsTheGradientPassStressOfTheEvaluationBefore) {
       EXPECT_NEAR(b.sps[i].zz, a.sps[i].zz, 1e-12 * scale);
       EXPECT_NEAR(b.shear_rate[i], a.shear_rate[i], 1e-12 * (1.0 + a.shear_rate[i]));
     }
-    b.sps_lagged = a.sps;  // given this state's stress, the lagged scheme's forces are the current one's
+    b.sps_lagged =
+        a.sps;  // given this state's stress, the lagged scheme's forces are the current one's
     lagged.compute_rates(0.0);
     double acc_scale = 0;
     for (const auto& f : a.acc) acc_scale = std::max(acc_scale, norm(f));
@@ -310,8 +328,10 @@ TEST(Operators, ConcentrationIsZeroInWaterOneInSedimentBetweenAtInterface) {
   int interface = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double x = p.pos[i][0];
-    if (x < 0.5 - s) EXPECT_EQ(p.conc[i], 0.0);
-    else if (x > 0.5 + s) EXPECT_EQ(p.conc[i], 1.0);
+    if (x < 0.5 - s)
+      EXPECT_EQ(p.conc[i], 0.0);
+    else if (x > 0.5 + s)
+      EXPECT_EQ(p.conc[i], 1.0);
     else if (std::fabs(x - 0.5) < 0.5 * sim.config().dx + 1e-9) {
       EXPECT_GT(p.conc[i], 0.05);
       EXPECT_LT(p.conc[i], 0.95);
@@ -349,7 +369,8 @@ max = [0.31, 0.41]
 [[wall]]
 points = [[0.0, 0.6], [0.0, 0.0], [0.6, 0.0], [0.6, 0.6]]
 layers = 2
-)", "tank.toml");
+)",
+                    "tank.toml");
 }
 
 // The force pass in the pair loop's SIMD lanes against the same pass through the neighbour
@@ -359,7 +380,8 @@ void check_lanes_equal_lists(const Config& cfg) {
   perturb(lanes, 7);
   Simulation lists = lanes;
   lists.set_lanes(false);
-  for (int step = 0; step < 2; ++step) {  // the first evaluation, then one after a step (lagged SPS)
+  for (int step = 0; step < 2;
+       ++step) {  // the first evaluation, then one after a step (lagged SPS)
     lanes.compute_rates(0.0);
     lists.compute_rates(0.0);
     const Particles& a = lanes.particles();
@@ -395,14 +417,18 @@ void check_lanes_equal_lists(const Config& cfg) {
 
 // DualSPHysics's options: dynamic walls, artificial viscosity, Fourtakas diffusion, Wendland.
 TEST(Operators, LanesEqualListsWithDynamicWalls) {
-  check_lanes_equal_lists(tank("method = \"dynamic\"",
-                               "kernel = \"wendland_c2\"\nartificial_viscosity = 0.02\ndensity_diffusion = \"fourtakas\""));
+  check_lanes_equal_lists(tank(
+      "method = \"dynamic\"",
+      "kernel = \"wendland_c2\"\nartificial_viscosity = 0.02\ndensity_diffusion = \"fourtakas\""));
 }
 // SPHysics2D's: repulsive walls, cubic spline, lagged SPS stress, XSPH.
 TEST(Operators, LanesEqualListsWithRepulsiveWallsSpsAndXsph) {
-  check_lanes_equal_lists(tank("method = \"repulsive\"", "sps = true\nsps_stress = \"lagged\"\nxsph = 0.5"));
+  check_lanes_equal_lists(
+      tank("method = \"repulsive\"", "sps = true\nsps_stress = \"lagged\"\nxsph = 0.5"));
 }
 // The paper's water: Grenier continuity and pressure, current SPS stress (a gradient pass).
 TEST(Operators, LanesEqualListsWithGrenierForms) {
-  check_lanes_equal_lists(tank("method = \"repulsive\"", "sps = true\ncontinuity = \"grenier\"\npressure_gradient = \"grenier\""));
+  check_lanes_equal_lists(
+      tank("method = \"repulsive\"",
+           "sps = true\ncontinuity = \"grenier\"\npressure_gradient = \"grenier\""));
 }

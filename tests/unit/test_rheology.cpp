@@ -10,12 +10,14 @@ using namespace sedsph::rheology;
 TEST(Rheology, LargeMGivesBingham) {
   // m -> infinity: eta = mu_p + tau_y/|g| (Bingham), for any |g| > 0.
   HBPParams p{0.1, 1.0, 1e6, 1e-9, 1e30};
-  for (double g : {0.01, 0.3, 5.0, 100.0}) EXPECT_NEAR(hbp_viscosity(g, 20.0, p), 0.1 + 20.0 / g, 1e-9 * (1 + 20 / g));
+  for (double g : {0.01, 0.3, 5.0, 100.0})
+    EXPECT_NEAR(hbp_viscosity(g, 20.0, p), 0.1 + 20.0 / g, 1e-9 * (1 + 20 / g));
 }
 
 TEST(Rheology, ZeroYieldGivesPowerLaw) {
   HBPParams p{0.7, 0.4, 1.5, 1e-9, 1e30};
-  for (double g : {0.01, 1.0, 50.0}) EXPECT_NEAR(hbp_viscosity(g, 0.0, p), 0.7 * std::pow(g, -0.6), 1e-12 * std::pow(g, -0.6));
+  for (double g : {0.01, 1.0, 50.0})
+    EXPECT_NEAR(hbp_viscosity(g, 0.0, p), 0.7 * std::pow(g, -0.6), 1e-12 * std::pow(g, -0.6));
 }
 
 TEST(Rheology, NewtonianLimit) {

@@ -21,7 +21,8 @@ max = [0.3, 0.3]
 [numerics]
 dx = 0.01
 sound_speed = 20.0
-start_mass = ")" + start_mass + R"("
+start_mass = ")" + start_mass +
+                           R"("
 [boundary]
 method = ")" + boundary + R"("
 [[phase]]
@@ -50,7 +51,8 @@ TEST(HydrostaticStart, EveryFluidParticleStartsAtTheWeightAboveIt) {
     ++n;
     const double rows_above = std::round((top - p.pos[i][1]) / dx);
     const double expected = 1000.0 * g * dx * (rows_above + 0.5);  // half its own layer
-    EXPECT_NEAR(eos[0].pressure(p.rho[i], 0.0), expected, 1e-9 * expected) << "particle at " << p.pos[i][0] << ", " << p.pos[i][1];
+    EXPECT_NEAR(eos[0].pressure(p.rho[i], 0.0), expected, 1e-9 * expected)
+        << "particle at " << p.pos[i][0] << ", " << p.pos[i][1];
     EXPECT_EQ(p.mass[i], 1000.0 * dx * dx);  // MODEL.md §1's rest mass
   }
   EXPECT_EQ(n, 80u);
@@ -62,7 +64,8 @@ namespace {
 double weight_above(const Particles& p, double x, double z, double dx) {
   double w = 0;
   for (std::size_t j = 0; j < p.size(); ++j)
-    if (p.is_fluid(j) && std::fabs(p.pos[j][0] - x) < 0.5 * dx && p.pos[j][1] > z + 1e-12) w += p.rho[j];
+    if (p.is_fluid(j) && std::fabs(p.pos[j][0] - x) < 0.5 * dx && p.pos[j][1] > z + 1e-12)
+      w += p.rho[j];
   return 9.81 * dx * w;
 }
 }  // namespace
@@ -80,8 +83,10 @@ TEST(HydrostaticStart, CompressedStartWeighsTheCompressedFluidAndGivesEachPartic
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (!p.is_fluid(i)) continue;
     ++n;
-    const double expected = weight_above(p, p.pos[i][0], p.pos[i][1], dx) + 0.5 * 9.81 * dx * p.rho[i];
-    EXPECT_NEAR(eos[0].pressure(p.rho[i], 0.0), expected, 1e-5 * expected) << "particle at " << p.pos[i][0] << ", " << p.pos[i][1];
+    const double expected =
+        weight_above(p, p.pos[i][0], p.pos[i][1], dx) + 0.5 * 9.81 * dx * p.rho[i];
+    EXPECT_NEAR(eos[0].pressure(p.rho[i], 0.0), expected, 1e-5 * expected)
+        << "particle at " << p.pos[i][0] << ", " << p.pos[i][1];
     EXPECT_NEAR(p.mass[i], p.rho[i] * dx * dx, 1e-12 * p.mass[i]);
     EXPECT_GT(p.rho[i], 1000.0);
   }
@@ -96,21 +101,26 @@ TEST(HydrostaticStart, DynamicBoundaryParticlesStartAtTheHydrostaticPressureOfTh
     const Config cfg = tank("dynamic", compressed ? "compressed" : "rest");
     const std::vector<TaitEOS> eos{TaitEOS(1000.0, 20.0)};
     const Particles p = create_particles(cfg, eos);
-    const double g = 9.81, dx = 0.01, surface = 0.085, bottom = 0.005;  // top row + dx/2; bottom row - dx/2
+    const double g = 9.81, dx = 0.01, surface = 0.085,
+                 bottom = 0.005;  // top row + dx/2; bottom row - dx/2
     std::size_t floor_particles = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (p.is_fluid(i)) continue;
       const double x = p.pos[i][0], z = p.pos[i][1];
       const double P = eos[0].pressure(p.rho[i], 0.0);
-      if (z < 1e-9 && x > 0.0 && x < 0.105) {  // floor under the fluid: the full column, extended below it
+      if (z < 1e-9 && x > 0.0 &&
+          x < 0.105) {  // floor under the fluid: the full column, extended below it
         ++floor_particles;
         if (!compressed) {
-          EXPECT_NEAR(P, 1000.0 * g * (surface - z), 1e-9 * P) << "floor particle at " << x << ", " << z;
+          EXPECT_NEAR(P, 1000.0 * g * (surface - z), 1e-9 * P)
+              << "floor particle at " << x << ", " << z;
           continue;
         }
         double rho_low = 0;  // the density of the column's lowest particle
         for (std::size_t j = 0; j < p.size(); ++j)
-          if (p.is_fluid(j) && std::fabs(p.pos[j][0] - x) < 0.5 * dx && std::fabs(p.pos[j][1] - 0.01) < 1e-9) rho_low = p.rho[j];
+          if (p.is_fluid(j) && std::fabs(p.pos[j][0] - x) < 0.5 * dx &&
+              std::fabs(p.pos[j][1] - 0.01) < 1e-9)
+            rho_low = p.rho[j];
         ASSERT_GT(rho_low, 1000.0) << "no fluid above the floor particle at " << x;
         const double expected = weight_above(p, x, z, dx) + rho_low * g * (bottom - z);
         EXPECT_NEAR(P, expected, 1e-5 * expected) << "floor particle at " << x << ", " << z;

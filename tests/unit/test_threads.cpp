@@ -1,19 +1,18 @@
 // The default thread count honours a container's CPU quota (core/threads.hpp).
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdlib>
+#include <mutex>
 #include <numeric>
 #include <random>
-#include <chrono>
-#include <mutex>
 #include <thread>
 
-#include <omp.h>
-
-#include "core/particles.hpp"
 #include "core/balanced_loop.hpp"
+#include "core/particles.hpp"
 #include "core/stripe_dealer.hpp"
 #include "core/threads.hpp"
 
@@ -63,7 +62,8 @@ TEST(Threads, ParallelPermutationOfEveryField) {
   for (std::size_t i = 0; i < n; ++i) p.sps_lagged[i] = {double(i), 2.0 * i, 3.0 * i};
   // one long cycle (multiplication modulo n), then a shuffle (cycles of every length, fixed points)
   std::vector<std::uint32_t> stride(n), shuffled(n);
-  for (std::size_t i = 0; i < n; ++i) stride[i] = static_cast<std::uint32_t>((i * 7919) % n);  // n is not a multiple of 7919
+  for (std::size_t i = 0; i < n; ++i)
+    stride[i] = static_cast<std::uint32_t>((i * 7919) % n);  // n is not a multiple of 7919
   std::iota(shuffled.begin(), shuffled.end(), 0u);
   std::shuffle(shuffled.begin() + 10, shuffled.end(), std::mt19937(42));
   for (const auto& perm : {stride, shuffled}) {
@@ -99,13 +99,15 @@ TEST(Threads, StripeDealerSweepsEveryStripeOnce) {
       dealer.deal(start, first, 2, 3);
       std::vector<int> swept(start.size() - 1, 0), by(start.size() - 1, -1);
       std::size_t of_colour = 0;
-      for (std::size_t s = 0; s + 1 < start.size(); ++s) of_colour += static_cast<int>(s) % 2 == first;
+      for (std::size_t s = 0; s + 1 < start.size(); ++s)
+        of_colour += static_cast<int>(s) % 2 == first;
       std::atomic<std::size_t> done{0};
 #pragma omp parallel num_threads(team)
       {
         bool held = false;
         dealer.sweep([&](int s) {
-          if (omp_get_thread_num() == 0 && team > 1 && !held) {  // thread 0 stalls in its first stripe
+          if (omp_get_thread_num() == 0 && team > 1 &&
+              !held) {  // thread 0 stalls in its first stripe
             held = true;
             hold_until(done, of_colour - 1);
           }
@@ -117,10 +119,12 @@ TEST(Threads, StripeDealerSweepsEveryStripeOnce) {
       }
       int slow = 0;
       for (std::size_t s = 0; s < swept.size(); ++s) {
-        EXPECT_EQ(swept[s], static_cast<int>(s) % 2 == first ? 1 : 0) << "stripe " << s << ", team of " << team;
+        EXPECT_EQ(swept[s], static_cast<int>(s) % 2 == first ? 1 : 0)
+            << "stripe " << s << ", team of " << team;
         slow += by[s] == 0;
       }
-      if (team > 1) {  // (its share is a third of the stripes: it sweeps one or two, the others the rest)
+      if (team >
+          1) {  // (its share is a third of the stripes: it sweeps one or two, the others the rest)
         EXPECT_LE(slow, 2) << "the slow thread swept " << slow << " stripes, team of " << team;
       }
     }
@@ -132,7 +136,8 @@ TEST(Threads, StripeDealerSweepsEveryStripeOnce) {
 TEST(Threads, BalancedLoopVisitsEveryParticleOnce) {
   const int saved = omp_get_max_threads();
   for (int team : {1, 2, 3})
-    for (std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{1000}, sedsph::kParallelLoopMin, std::size_t{20011}}) {
+    for (std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{1000},
+                          sedsph::kParallelLoopMin, std::size_t{20011}}) {
       omp_set_num_threads(team);
       sedsph::BalancedLoop loop;
       std::vector<int> seen(n, 0);
@@ -147,7 +152,8 @@ TEST(Threads, BalancedLoopVisitsEveryParticleOnce) {
         by[i] = omp_get_thread_num();
         ++done;
       });
-      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(seen[i], 1) << "index " << i << " of " << n << ", team of " << team;
+      for (std::size_t i = 0; i < n; ++i)
+        ASSERT_EQ(seen[i], 1) << "index " << i << " of " << n << ", team of " << team;
       if (team > 1 && n > 5 * sedsph::BalancedLoop::kBlock) {
         // thread 0 stalled in its first block: the others took the rest of its part (without the
         // taking, with 2 threads it would run its whole half)
@@ -158,7 +164,10 @@ TEST(Threads, BalancedLoopVisitsEveryParticleOnce) {
       std::atomic<double> hi{-1.0};
       loop.ranges(n, [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i)
-          if (i % 997 == 5) { sedsph::atomic_min(lo, i); break; }
+          if (i % 997 == 5) {
+            sedsph::atomic_min(lo, i);
+            break;
+          }
         if (e > b) sedsph::atomic_max(hi, static_cast<double>(e - 1));
       });
       EXPECT_EQ(lo.load(), n > 5 ? std::size_t{5} : n);
@@ -167,11 +176,15 @@ TEST(Threads, BalancedLoopVisitsEveryParticleOnce) {
         // that no thread's share is larger than another's by more than a block's rounding)
         std::vector<std::size_t> sizes;
         std::mutex m;
-        loop.ranges(n, [&](std::size_t b, std::size_t e) { std::lock_guard<std::mutex> g(m); sizes.push_back(e - b); });
+        loop.ranges(n, [&](std::size_t b, std::size_t e) {
+          std::lock_guard<std::mutex> g(m);
+          sizes.push_back(e - b);
+        });
         const auto [smallest, largest] = std::minmax_element(sizes.begin(), sizes.end());
         EXPECT_LE(*largest, sedsph::BalancedLoop::kBlock) << "n = " << n;
         EXPECT_LE(*largest - *smallest, 1u) << "n = " << n << ", team of " << team;
-        EXPECT_EQ(sizes.size() % static_cast<std::size_t>(team), 0u) << "n = " << n << ", team of " << team;
+        EXPECT_EQ(sizes.size() % static_cast<std::size_t>(team), 0u)
+            << "n = " << n << ", team of " << team;
       }
       EXPECT_EQ(hi.load(), n ? static_cast<double>(n - 1) : -1.0);
     }

@@ -17,7 +17,9 @@
 using namespace sedsph;
 
 namespace {
-struct Curve { std::vector<double> T, Z; };
+struct Curve {
+  std::vector<double> T, Z;
+};
 
 Curve read_curve(const std::string& path) {
   std::ifstream f(path);
@@ -28,7 +30,10 @@ Curve read_curve(const std::string& path) {
     std::istringstream s(line);
     double t = 0, z = 0;
     char comma = 0;
-    if (s >> t >> comma >> z) { c.T.push_back(t); c.Z.push_back(z); }
+    if (s >> t >> comma >> z) {
+      c.T.push_back(t);
+      c.Z.push_back(z);
+    }
   }
   return c;
 }
@@ -73,10 +78,15 @@ TEST(DamBreakFront, FrontFollowsTheMpsComputation) {
   validation::run_until(sim, mps.T.back() / Tscale + 0.005, record);
   EXPECT_EQ(sim.escaped(), 0u);
   const double mae_mps = mean_abs_error(front, mps, "MPS");
-  std::printf("front, dx = L/20: mean absolute error in z/L %.3f against the MPS computation (tolerance 0.05)\n",
-              mae_mps);
+  std::printf(
+      "front, dx = L/20: mean absolute error in z/L %.3f against the MPS computation (tolerance "
+      "0.05)\n",
+      mae_mps);
   if (exp.T.size() > 5)  // the experiment lives beside the repository (../shared/data), if at all
-    std::printf("front, dx = L/20: mean absolute error in z/L %.3f against the experiment (the issue's criterion "
-                "0.1, not met)\n", mean_abs_error(front, exp, "experiment"));
+    std::printf(
+        "front, dx = L/20: mean absolute error in z/L %.3f against the experiment (the issue's "
+        "criterion "
+        "0.1, not met)\n",
+        mean_abs_error(front, exp, "experiment"));
   EXPECT_LE(mae_mps, 0.05);
 }

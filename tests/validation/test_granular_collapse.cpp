@@ -19,8 +19,9 @@ using namespace sedsph;
 TEST(GranularCollapse, StopsWithAMotionlessRegionAtTheBackWall) {
   constexpr double dx = 0.004, l0 = 0.053, h0 = 0.0318, g = 9.81;
   // first particle one dx from the back wall and the floor, as in the case at its dx
-  Config cfg = validation::load("granular_collapse.toml",
-                                {"numerics.dx=0.004", "fluid.0.min=[0.002,0.002]", "fluid.0.max=[0.054,0.034]"});
+  Config cfg = validation::load(
+      "granular_collapse.toml",
+      {"numerics.dx=0.004", "fluid.0.min=[0.002,0.002]", "fluid.0.max=[0.054,0.034]"});
   const double tstar = std::sqrt(h0 / g), aspect = h0 / l0;
   Simulation sim(cfg);
   const std::size_t n0 = sim.particles().size();
@@ -38,9 +39,11 @@ TEST(GranularCollapse, StopsWithAMotionlessRegionAtTheBackWall) {
     ++back;
     still += norm(p.vel[i]) < 1e-3;
   }
-  std::printf("granular collapse dx = %.3f at 10 t*: kinetic energy %.2e of its peak, run-out (L - l0)/l0 = %.3f "
-              "= %.2f a (published 1.2a-1.8a), back half still %zu of %zu\n",
-              dx, ke / ke_peak, runout, runout / aspect, still, back);
+  std::printf(
+      "granular collapse dx = %.3f at 10 t*: kinetic energy %.2e of its peak, run-out (L - l0)/l0 "
+      "= %.3f "
+      "= %.2f a (published 1.2a-1.8a), back half still %zu of %zu\n",
+      dx, ke / ke_peak, runout, runout / aspect, still, back);
   EXPECT_EQ(sim.particles().size(), n0) << "particles lost";
   EXPECT_EQ(sim.escaped(), 0u);
   EXPECT_LT(ke, 1e-2 * ke_peak) << "still flowing at 10 t*";

@@ -12,8 +12,9 @@ using namespace sedsph;
 
 namespace {
 constexpr double kDx = 0.02;
-const std::vector<std::string> kCoarse = {"numerics.dx=0.02", "fluid.0.min=[0.01,0.01]", "fluid.0.max=[5.99,0.11]",
-                                          "fluid.1.min=[0.01,0.11]", "fluid.1.max=[3.01,0.46]"};
+const std::vector<std::string> kCoarse = {"numerics.dx=0.02", "fluid.0.min=[0.01,0.01]",
+                                          "fluid.0.max=[5.99,0.11]", "fluid.1.min=[0.01,0.11]",
+                                          "fluid.1.max=[3.01,0.46]"};
 
 std::vector<double> phase_mass(const Particles& p, std::size_t nphase) {
   std::vector<double> m(nphase, 0.0);
@@ -51,13 +52,16 @@ TEST(Spinewine, CoarseRunConservesMassKeepsSandUnderWaterAndStaysFinite) {
     }
   });
   const auto m1 = phase_mass(sim.particles(), cfg.phases.size());
-  for (std::size_t k = 0; k < m0.size(); ++k) EXPECT_NEAR(m1[k], m0[k], 1e-12 * m0[k]) << cfg.phases[k].name;
+  for (std::size_t k = 0; k < m0.size(); ++k)
+    EXPECT_NEAR(m1[k], m0[k], 1e-12 * m0[k]) << cfg.phases[k].name;
   EXPECT_EQ(sim.escaped(), 0u);
   EXPECT_EQ(outside, 0u) << "particle-steps outside the flume";
   EXPECT_LE(worst_above, 2 * kDx) << "sand above the water surface";
-  std::printf("spinewine dx=%.3f to t=%.2f s: %ld steps, mass change water %.1e sand %.1e, "
-              "highest sand above the water surface %+.4f m (limit 2 dx = %.3f m)\n",
-              kDx, sim.time(), sim.step_count(), m1[0] / m0[0] - 1, m1[1] / m0[1] - 1, worst_above, 2 * kDx);
+  std::printf(
+      "spinewine dx=%.3f to t=%.2f s: %ld steps, mass change water %.1e sand %.1e, "
+      "highest sand above the water surface %+.4f m (limit 2 dx = %.3f m)\n",
+      kDx, sim.time(), sim.step_count(), m1[0] / m0[0] - 1, m1[1] / m0[1] - 1, worst_above,
+      2 * kDx);
 }
 
 // Fixed bed: the water surface against Ritter's frictionless shallow-water solution over the bed.
@@ -87,14 +91,18 @@ TEST(Spinewine, FixedBedFollowsRitter) {
       if (x < 0 || x > 6) continue;
       if (std::isfinite(w.top[k])) front = std::max(front, x + 0.5 * w.bin);
       const double xi = (x - x0) / sim.time();
-      const double href = xi < -c ? h0 : xi > 2 * c ? 0.0 : 4.0 / (9.0 * cfg.g()) * std::pow(c - xi / 2, 2);
+      const double href = xi < -c      ? h0
+                          : xi > 2 * c ? 0.0
+                                       : 4.0 / (9.0 * cfg.g()) * std::pow(c - xi / 2, 2);
       if (href <= 0 || !std::isfinite(w.top[k])) continue;
       num += std::pow(w.top[k] - (z_bed + href), 2);
       den += std::pow(z_bed + href, 2);
     }
     const double rsm = std::sqrt(num / den), ritter_front = x0 + 2 * c * sim.time();
-    std::printf("fixed bed dx=%.3f t=%.2f s: RSM water surface vs Ritter %.4f, front %.3f m (Ritter %.3f m)\n", kDx,
-                sim.time(), rsm, front, ritter_front);
+    std::printf(
+        "fixed bed dx=%.3f t=%.2f s: RSM water surface vs Ritter %.4f, front %.3f m (Ritter %.3f "
+        "m)\n",
+        kDx, sim.time(), rsm, front, ritter_front);
     EXPECT_LE(rsm, 0.1) << "t = " << t;
     EXPECT_LE(front, ritter_front + 2 * kDx) << "t = " << t;
   }

@@ -25,9 +25,10 @@ std::map<long, double> bed_top(const Particles& p) {
 }  // namespace
 
 TEST(StillWaterBed, BedStaysPutAndFloorCarriesTheWeight) {
-  Config cfg = validation::load("still_water_bed.toml",
-                                {"numerics.dx=0.01", "fluid.0.min=[0.005,0.005]", "fluid.0.max=[0.495,0.105]",
-                                 "fluid.1.min=[0.005,0.105]", "fluid.1.max=[0.495,0.355]"});
+  Config cfg = validation::load(
+      "still_water_bed.toml",
+      {"numerics.dx=0.01", "fluid.0.min=[0.005,0.005]", "fluid.0.max=[0.495,0.105]",
+       "fluid.1.min=[0.005,0.105]", "fluid.1.max=[0.495,0.355]"});
   ASSERT_EQ(cfg.phases[1].name, "sand");
   const double rho_w = cfg.phases[0].rho0, rho_s = cfg.phases[1].rho0, g = cfg.g();
   Simulation sim(cfg);
@@ -44,14 +45,17 @@ TEST(StillWaterBed, BedStaysPutAndFloorCarriesTheWeight) {
   validation::run_until(sim, 2.0, [&](const Simulation& s) {
     const Particles& p = s.particles();
     for (std::size_t i = 0; i < p.size(); ++i)
-      if (p.is_fluid(i) && p.phase[i] == 1) highest_sand = std::max(highest_sand, p.pos[i][1] + 0.5 * kDx);
+      if (p.is_fluid(i) && p.phase[i] == 1)
+        highest_sand = std::max(highest_sand, p.pos[i][1] + 0.5 * kDx);
     if (s.time() >= next_check) {
       next_check += 0.1;
-      for (const auto& [b, z] : bed_top(p)) worst_move = std::max(worst_move, std::fabs(z - top0.at(b)));
+      for (const auto& [b, z] : bed_top(p))
+        worst_move = std::max(worst_move, std::fabs(z - top0.at(b)));
     }
     if (s.time() > 1.5) {  // floor pressure: bottom sand layer away from the side walls, last 0.5 s
       for (std::size_t i = 0; i < p.size(); ++i)
-        if (p.is_fluid(i) && p.phase[i] == 1 && p.pos[i][1] < 1.5 * kDx && p.pos[i][0] > 0.1 && p.pos[i][0] < 0.4) {
+        if (p.is_fluid(i) && p.phase[i] == 1 && p.pos[i][1] < 1.5 * kDx && p.pos[i][0] > 0.1 &&
+            p.pos[i][0] < 0.4) {
           p_sum += p.press[i];
           z_sum += p.pos[i][1];
           ++samples;
@@ -65,7 +69,9 @@ TEST(StillWaterBed, BedStaysPutAndFloorCarriesTheWeight) {
   EXPECT_LE(highest_sand, z_bed + 0.5 * kDx) << "a sand particle rose into the water";
   EXPECT_NEAR(p_floor, weight, 0.03 * weight) << "floor pressure";
   EXPECT_EQ(sim.escaped(), 0u);
-  std::printf("still water over sand, dx=%.3f, 2 s: largest bed-surface movement %.2f mm (dx/2 = %.1f mm), "
-              "highest sand %.4f m (bed top %.4f m), floor pressure %.1f Pa vs weight %.1f Pa (%+.2f %%)\n",
-              kDx, 1e3 * worst_move, 0.5e3 * kDx, highest_sand, z_bed, p_floor, weight, 100 * (p_floor / weight - 1));
+  std::printf(
+      "still water over sand, dx=%.3f, 2 s: largest bed-surface movement %.2f mm (dx/2 = %.1f mm), "
+      "highest sand %.4f m (bed top %.4f m), floor pressure %.1f Pa vs weight %.1f Pa (%+.2f %%)\n",
+      kDx, 1e3 * worst_move, 0.5e3 * kDx, highest_sand, z_bed, p_floor, weight,
+      100 * (p_floor / weight - 1));
 }

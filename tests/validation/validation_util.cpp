@@ -16,7 +16,8 @@ Config load(const std::string& case_name, const std::vector<std::string>& overri
   return load_case(std::string(SEDSPH_CASES_DIR) + "/" + case_name, overrides);
 }
 
-void run_until(Simulation& sim, double t_end, const std::function<void(const Simulation&)>& on_step) {
+void run_until(Simulation& sim, double t_end,
+               const std::function<void(const Simulation&)>& on_step) {
   while (sim.time() < t_end) {
     sim.step();
     if (on_step) on_step(sim);

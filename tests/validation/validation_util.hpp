@@ -11,6 +11,7 @@ namespace sedsph::validation {
 
 Config load(const std::string& case_name, const std::vector<std::string>& overrides = {});
 // Step until t_end; on_step is called after every step (for invariants checked throughout).
-void run_until(Simulation& sim, double t_end, const std::function<void(const Simulation&)>& on_step = {});
+void run_until(Simulation& sim, double t_end,
+               const std::function<void(const Simulation&)>& on_step = {});
 
 }  // namespace sedsph::validation
