@@ -22,11 +22,10 @@ option(SEDSPH_FUZZ "Build the libFuzzer case-parser target (clang only)" OFF)
 # The OpenMP runtime. g++'s OpenMP code calls the GNU runtime's entry points (GOMP_*), which LLVM's
 # libomp also provides. With SEDSPH_LLVM_OPENMP=ON (and Debian's libomp-14-dev) the build links
 # libomp in place of libgomp: on this project's 2-vCPU VM its fork costs 1.4 us against 2.9 us and
-# its barrier 0.8-1.0 us against 1.35 us. With the ninth session's solver, which forked some
-# twenty times per step (fewer since the tenth), the small cases ran 3-14 % faster, with the same
-# results. It is off by default because the process then holds about 1.5 MB more (the library
-# and its start-up allocations): 75 bytes per particle at the DualSPHysics case's 21,001, which
-# takes that case past the 600-byte target (docs/PERFORMANCE.md, ninth session).
+# its barrier 0.8-1.0 us against 1.35 us, with the same results. It is off by default because
+# the process then holds about 1.5 MB more (the library and its start-up allocations): 75 bytes
+# per particle at the DualSPHysics case's 21,001, past the 600-byte target (docs/DECISIONS.md,
+# "libomp").
 option(SEDSPH_LLVM_OPENMP "With g++, link LLVM's libomp instead of libgomp (faster forks, 1.5 MB more memory)" OFF)
 if(SEDSPH_LLVM_OPENMP AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   find_library(SEDSPH_LIBOMP NAMES omp PATHS /usr/lib/llvm-14/lib NO_DEFAULT_PATH)

@@ -1,7 +1,7 @@
 # sedsph: the two commands (make run, make test) and the developer targets.
 # Debian 12 packages the project needs; `make deps` installs the missing ones (as root).
 DEB_PACKAGES := cmake g++ make libtomlplusplus-dev libcli11-dev libgtest-dev libbenchmark-dev \
-                python3-numpy python3-matplotlib python3-meshio
+                python3-numpy python3-matplotlib python3-meshio clang-format
 BUILD := build
 JOBS ?= $(shell nproc)
 PY := /usr/bin/python3
@@ -11,7 +11,7 @@ DEFAULT_CASE := cases/granular_collapse.toml
 SANITIZER_PACKAGES := clang libclang-rt-14-dev libomp-14-dev
 FUZZ_SECONDS ?= 60
 
-.PHONY: all deps deps-sanitizers build run test bench bench-full check-asan check-tsan fuzz clean
+.PHONY: all deps deps-sanitizers build run test format validate validate-full bench bench-full check-asan check-tsan fuzz clean
 
 all: build
 
@@ -43,14 +43,36 @@ run: build
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j 2 --timeout 1500
 
+# Apply .clang-format to every tracked C++ file (`make test` fails on an unformatted one).
+format: deps
+	git ls-files '*.cpp' '*.hpp' | xargs clang-format -i
+
+# Every validation case at the resolutions docs/VALIDATION.md quotes (about 15 min on 2 cores);
+# the results file docs/results/validation.json, then the tables of README and VALIDATION from it.
+validate: build
+	$(PY) tools/validate.py --sedsph $(BUILD)/sedsph --tests $(BUILD)/tests --out docs/results/validation.json
+	$(PY) tools/doc_tables.py
+
+# The long resolutions too: Spinewine at dx = 0.005 m, the Bingham channel at 30 and 40 across,
+# the collapse at dx = 0.001 m (about an hour on 2 cores).
+validate-full: build
+	$(PY) tools/validate.py --sedsph $(BUILD)/sedsph --tests $(BUILD)/tests --out docs/results/validation.json --full
+	$(PY) tools/doc_tables.py
+
+# The micro-benchmarks, the cases cut short (docs/results/bench.json) and what each option costs
+# (docs/results/options.json), then the tables of docs/PERFORMANCE.md (about 15 min).
 bench: build
 	$(BUILD)/bench/sedsph_micro_bench --benchmark_out=$(BUILD)/micro_bench.json --benchmark_out_format=json
-	$(PY) bench/run_cases.py --sedsph $(BUILD)/sedsph --json $(BUILD)/case_bench.json
+	$(PY) bench/run_cases.py --sedsph $(BUILD)/sedsph --json docs/results/bench.json
+	$(PY) bench/options.py --sedsph $(BUILD)/sedsph --json docs/results/options.json
+	$(PY) tools/doc_tables.py
 
-# The comparison cases to the issue's end times (the DualSPHysics case took 17 min on 2 cores).
+# The comparison cases to their end times on 1 and 2 threads (about 12 min), then the README's
+# performance table from docs/results/bench_full.json and bench/peers.json.
 bench-full: build
-	$(PY) bench/run_cases.py --sedsph $(BUILD)/sedsph --json $(BUILD)/case_bench_full.json --threads 2 --full \
-	  --only sphysics_case1 dsph_val2d
+	$(PY) bench/run_cases.py --sedsph $(BUILD)/sedsph --json docs/results/bench_full.json --threads 2 1 --full \
+	  --only sphysics_case1 dsph_val2d granular_collapse
+	$(PY) tools/doc_tables.py
 
 check-asan: deps
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DSEDSPH_SANITIZE=ON -DSEDSPH_BENCH=OFF

@@ -1,8 +1,8 @@
 // Micro-benchmarks (Google Benchmark): the cell sort and neighbour-list rebuild, the pair loop's
 // own cost (the list walk with a counting interaction, with and without the kernel values), one
 // rate evaluation (density and force loops), one whole symplectic step, on the dam-break case at dx
-// = L/40 with the repulsive walls and no density diffusion it had until 2026-12-18 (figures
-// comparable with those recorded).
+// = L/40 with the repulsive walls and no density diffusion (a fixed set-up, so that figures
+// stay comparable; the shipped case has other walls).
 #include <benchmark/benchmark.h>
 #include <omp.h>
 

@@ -9,6 +9,7 @@ Usage: run_cases.py --sedsph BIN --json OUT [--threads 1 2] [--full] [--only NAM
 Without --full the long comparison runs are cut short (their per-step figures are what is
 compared); --full runs them to the issue's end times (DualSPHysics case: about 15 min)."""
 import argparse
+import datetime
 import json
 import os
 import subprocess
@@ -19,9 +20,8 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 CASES_DIR = os.path.join(HERE, "..", "cases")
 BENCH = os.path.join(HERE, "cases")
-# The Koshizuka-Oka case at L/40 with the repulsive walls and no density diffusion it had until
-# 2026-12-18 (it now ships with pressure-extrapolated walls and Fourtakas diffusion), so that its
-# figures stay comparable with those recorded before.
+# The Koshizuka-Oka case at L/40 with the repulsive walls and no density diffusion: a fixed
+# set-up (the shipped case has pressure-extrapolated walls and Fourtakas diffusion).
 L40 = ["numerics.dx=0.00365", "fluid.0.min=[0.001825,0.001825]", "fluid.0.max=[0.147825,0.293825]",
        'boundary.method="repulsive"', 'numerics.density_diffusion="none"']
 SW10 = ["numerics.dx=0.01", "fluid.0.min=[0.005,0.005]", "fluid.0.max=[5.995,0.105]",
@@ -82,8 +82,15 @@ def main():
                 results.append(r)
                 print(f"{name:24} {th:3d} {n:9d} {steps:7d} {t_end:6.3f} {wall:8.1f} {r['ns_per_particle_step']:9.0f} "
                       f"{r['ns_per_pair']:7.1f} {r['peak_rss_bytes_per_particle']:6d}  {shares}", flush=True)
-    with open(a.json, "w") as f:
-        json.dump(results, f, indent=1)
+    cpu = next((line.split(":", 1)[1].strip() for line in open("/proc/cpuinfo") if line.startswith("model name")), "?")
+    commit = subprocess.run(["git", "-C", HERE, "rev-parse", "--short", "HEAD"], capture_output=True,
+                            text=True).stdout.strip()
+    doc = {"measured_on": datetime.date.today().isoformat(), "commit": commit,
+           "machine": f"{os.cpu_count()} vCPUs, {cpu}", "results": results}
+    with open(a.json + ".tmp", "w") as f:
+        json.dump(doc, f, indent=1)
+        f.write("\n")
+    os.replace(a.json + ".tmp", a.json)
 
 
 if __name__ == "__main__":

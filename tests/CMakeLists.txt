@@ -35,6 +35,13 @@ add_test(NAME validation_bingham_case COMMAND /usr/bin/python3 ${CMAKE_CURRENT_S
 # The same input and thread count give the same outputs, byte for byte (three runs on two threads).
 add_test(NAME repeatable_runs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_repeatable.py
          $<TARGET_FILE:sedsph> ${CMAKE_SOURCE_DIR})
+# Formatting: every C++ file as clang-format leaves it (.clang-format; `make format` applies it).
+find_program(SEDSPH_CLANG_FORMAT clang-format REQUIRED)
+file(GLOB_RECURSE SEDSPH_CXX_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp ${CMAKE_SOURCE_DIR}/src/*.hpp
+     ${CMAKE_SOURCE_DIR}/tests/*.cpp ${CMAKE_SOURCE_DIR}/tests/*.hpp ${CMAKE_SOURCE_DIR}/bench/*.cpp)
+add_test(NAME format_check COMMAND ${SEDSPH_CLANG_FORMAT} --dry-run -Werror ${SEDSPH_CXX_FILES})
+# The documents' result tables equal what tools/doc_tables.py makes of docs/results/ (no stale number).
+add_test(NAME doc_tables COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/tools/doc_tables.py --check)
 add_test(NAME profile_tools COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_profile_tools.py
          ${CMAKE_SOURCE_DIR})
 

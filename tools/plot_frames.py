@@ -27,7 +27,14 @@ def main():
     times = np.array([t for t, _ in frames])
     want = a.times if a.times else list(np.linspace(times[0], times[-1], 4))
     picks = [frames[int(np.argmin(abs(times - t)))] for t in want]
-    fig, axes = plt.subplots(len(picks), 1, figsize=(9, 2.6 * len(picks)), squeeze=False)
+    # each panel shaped like the domain (as drawn: the limits if given, else the first frame)
+    pts0 = sedsph_io.read_frame(picks[0][1])["points"]
+    xr = a.xlim or (pts0[:, 0].min(), pts0[:, 0].max())
+    zr = a.ylim or (pts0[:, 1].min(), pts0[:, 1].max())
+    aspect = max(zr[1] - zr[0], 1e-12) / max(xr[1] - xr[0], 1e-12)
+    height = float(np.clip(8.0 * aspect, 2.2, 5.0))
+    width = float(np.clip(height / aspect + 2.0, 4.0, 10.0))
+    fig, axes = plt.subplots(len(picks), 1, figsize=(width, height * len(picks)), squeeze=False)
     for ax, (t, path) in zip(axes[:, 0], picks):
         f = sedsph_io.read_frame(path)
         pts, ph = f["points"], f["phase"].ravel()

@@ -4,7 +4,7 @@
 // touches the data its core already holds, and taking blocks from the back of another thread's
 // part once its own are done. With schedule(static) a loop lasts as long as the slower core's
 // half, and on this project's VM one vCPU runs up to 1.4x slower than the other at times; with
-// equal cores the two schedules cost the same (docs/PERFORMANCE.md, seventh session).
+// equal cores the two schedules cost the same (docs/DECISIONS.md, "balanced loops").
 // Which thread runs a block never changes a result: each block's particles are independent.
 #pragma once
 #include <omp.h>

@@ -49,8 +49,7 @@ class StripeDealer {
     const int me = omp_get_thread_num();
     // One call of sweep_stripe for both ways of getting a stripe: inlined at two call sites, the
     // compiler may contract a stripe's arithmetic into FMAs differently in each, and the result
-    // would then depend on which thread swept it (Spinewine's kick differed in the last bits,
-    // docs/PERFORMANCE.md, tenth session).
+    // would then depend on which thread swept it (docs/DECISIONS.md, "one call site").
     for (int s; (s = next(me)) >= 0;) sweep_stripe(s);
   }
 

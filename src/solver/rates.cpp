@@ -969,7 +969,7 @@ void Simulation::compute_rates(double /*t*/) {
   };
   if (!need_gradient_) {
     // Without pass 1 the per-particle inputs are one loop (one parallel region instead of three:
-    // docs/PERFORMANCE.md, tenth session).
+    // docs/DECISIONS.md, "fewer parallel regions").
     loop_.each(n, [&](std::size_t i) {
       pressure_and_inputs(i);
       rheology_outside_pass1(i);

@@ -137,8 +137,7 @@ void Simulation::rebuild_neighbours() {
   neighbours_.set_ordered_cells(lanes_force_);
   // (tiles of a few cells where the force pass runs in the lanes: their water columns are a few
   // dozen cells wide early on, too few whole columns to share; the list-mode cases sweep whole
-  // columns: tiles took 1.047x their time on Spinewine dx = 0.005, docs/PERFORMANCE.md, eighth
-  // session)
+  // columns: tiles took 1.047x their time on Spinewine dx = 0.005, docs/DECISIONS.md, "tiles")
   neighbours_.set_tile_cells(lanes_force_ ? NeighbourList::kTileCells : 0);
   neighbours_.sort_and_build(p_.pos, sort, !serial_, &wall_flag_,
                              lanes_only ? &wall_flag_ : nullptr);
@@ -232,7 +231,7 @@ double Simulation::next_dt(const TimeStepBounds& b, DtLimit& limit) const {
 // escapes (removed after the pass), with check_state the state check, and whether the
 // neighbour list still holds; then the list rebuilt if need be. One parallel region instead of
 // one per update and check: on the SPHysics2D case (10,471 particles) a region's fork and join
-// weigh as much as its loop (docs/PERFORMANCE.md, tenth session).
+// weigh as much as its loop (docs/DECISIONS.md, "fewer parallel regions").
 template <class Update>
 void Simulation::update_and_check(Update&& update, bool check_state) {
   const std::size_t n = p_.size();

@@ -5,10 +5,8 @@ Usage: test_repeatable.py SEDSPH SRC_DIR
 
 On two threads the per-particle loops and the pair loop hand their blocks to whichever thread is
 free (core/stripe_dealer.hpp), so a block is swept by one thread in one run and by the other in
-the next. The results must not depend on it. They once did: the dealer called the block's body
-from two places, the compiler contracted its arithmetic into FMAs differently in each, and the
-Spinewine case's sediment velocities differed in their last bits from run to run
-(docs/PERFORMANCE.md, tenth session). The case: Spinewine coarse (dx = 0.02 m, 5,158 particles:
+the next. The results must not depend on it: a block's body inlined at two call sites may be
+contracted into FMAs differently in each (docs/DECISIONS.md, "one call site"). The case: Spinewine coarse (dx = 0.02 m, 5,158 particles:
 two blocks of the short loops, one per thread, the implicit viscous update and the list-mode
 force pass) and the SPHysics2D dam break (the force pass in SIMD lanes)."""
 import os

@@ -1,0 +1,214 @@
+#!/usr/bin/python3
+"""The documents' result tables, generated from the results files, so that a number in README.md
+or docs/ is always one that `make validate` or `make bench-full` measured.
+
+  doc_tables.py            rewrite every table between <!-- table:NAME --> and <!-- /table:NAME -->
+  doc_tables.py --check    exit 1 naming each table that differs from its results file (CTest doc_tables)
+
+Results files in docs/results/: validation.json (tools/validate.py), bench.json and
+bench_full.json (bench/run_cases.py), options.json (bench/options.py); the peers' times in
+bench/peers.json."""
+import json
+import os
+import re
+import sys
+
+SRC = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+RESULTS = os.path.join(SRC, "docs", "results")
+DOCS = [os.path.join(SRC, "README.md"), os.path.join(SRC, "docs", "VALIDATION.md"),
+        os.path.join(SRC, "docs", "PERFORMANCE.md")]
+
+# Per validation case: its title, reference, criterion and section of docs/VALIDATION.md.
+META = {
+    "hydrostatic_tank": ("Hydrostatic tank", "ρ0 g (H − z)", "every layer below the top three within 2 %",
+                         "hydrostatic-tank"),
+    "poiseuille": ("Poiseuille flow", "exact (Morris et al. 1997)", "L∞ error ≤ 2 % of the peak", "poiseuille-flow"),
+    "dambreak_koshizuka": ("Dam break, Koshizuka & Oka (1996)", "experiment; the authors' MPS computation",
+                           "MAE ≤ 0.1 in z/L (experiment); ≤ 0.05 (MPS)", "dam-break-koshizuka--oka-1996"),
+    "granular_collapse": ("Granular column collapse, a = 0.6", "Lube et al. 2005; Lajeunesse et al. 2005",
+                          "run-out 1.2a–1.8a, H∞ 0.95–1.05 h0, stop 2.5–4 t*", "granular-column-collapse"),
+    "granular_collapse_dx0.001": ("Granular collapse, dx = 0.001 m", "the same laws",
+                                  "the same ranges", "granular-column-collapse"),
+    "bingham_channel": ("Bingham channel", "exact Bingham plane Poiseuille", "L∞ error ≤ 3 % of the peak",
+                        "bingham-channel"),
+    "bingham_channel_30_40": ("Bingham channel, 30 and 40 across", "the same", "the same", "bingham-channel"),
+    "still_water_bed": ("Still water over a sand bed", "equilibrium", "bed moves < dx/2; floor pressure within 3 %",
+                        "still-water-over-a-sand-bed"),
+    "spinewine": ("Spinewine dam break, coarse (CTest)", "Ritter (fixed bed); conservation",
+                  "fixed-bed RSM ≤ 0.1; masses to 1e-12; sand ≤ 2 dx above the water", "spinewine-dam-break"),
+    "spinewine_dx0.005": ("Spinewine dam break, dx = 0.005 m", "no measured profiles here; conservation",
+                          "masses to 1e-12, no escape, sand ≤ 2 dx above the water", "spinewine-dam-break"),
+}
+
+
+def table(columns, rows):
+    out = ["| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+    out += ["| " + " | ".join(str(c) for c in row) + " |" for row in rows]
+    return "\n".join(out)
+
+
+def load(name):
+    path = os.path.join(RESULTS, name)
+    return json.load(open(path)) if os.path.exists(path) else None
+
+
+def validation_tables(val):
+    tables = {}
+    rows = []
+    for name, (title, ref, crit, anchor) in META.items():
+        res = val["cases"].get(name) if val else None
+        if res is None:
+            rows.append([title, ref, crit, "not measured (`make validate-full`)", "–", f"[§](docs/VALIDATION.md#{anchor})"])
+            tables[name] = "not measured yet: `make validate-full`"
+            continue
+        met = "**yes**" if res["met"] else res.get("met_text", "**no**")
+        rows.append([title, ref, crit, res["measured"], met, f"[§](docs/VALIDATION.md#{anchor})"])
+        tables[name] = table(res["columns"], res["rows"]) + f"\n\nMeasured on {res['measured_on']}, commit {res['commit']}."
+    tables["status"] = table(["case", "reference", "criterion", "measured", "met", "details"], rows)
+    return tables
+
+
+def performance_table(full, peers):
+    if not full:
+        return "not measured yet: `make bench-full`"
+    rows = []
+    for r in full["results"]:
+        peer = peers.get(r["case"])
+        if not peer:
+            continue
+        ratio = peer["wall_s"] / r["wall_s"]
+        rows.append([peer["case"], f"{peer['peer']}: {peer['wall_s']:.0f} s ({peer['threads']} thr.)",
+                     f"{r['wall_s']:.1f} s", f"{ratio:.1f}× faster", r["threads"], f"{r['peak_rss_bytes_per_particle']}"])
+    return (table(["case", "peer: wall time", "sedsph", "ratio", "sedsph threads", "bytes/particle"], rows)
+            + f"\n\nMeasured on {full['measured_on']}, commit {full['commit']}, {full['machine']}.")
+
+
+def find(results, case, threads):
+    return next((r for r in results["results"] if r["case"] == case and r["threads"] == threads), None) \
+        if results else None
+
+
+def targets_table(full, bench, val):
+    """The performance targets (the performance issue's) against the current measurements."""
+    rows = []
+
+    def row(target, value, ok, source):
+        rows.append([target, value if value is not None else "not measured", "–" if ok is None else
+                     ("**yes**" if ok else "**no**"), source])
+
+    for th, limit in ((2, 35), (1, 70)):
+        r = find(full, "sphysics_case1", th)
+        row(f"SPHysics2D Case1 to 1 s, {th} thread{'s' if th > 1 else ''}: ≤ {limit} s",
+            r and f"{r['wall_s']:.1f} s", r and r["wall_s"] <= limit, "`make bench-full`")
+    r2, r1 = find(full, "dsph_val2d", 2), find(full, "dsph_val2d", 1)
+    row("DualSPHysics case to 2 s, 2 threads: ≤ 330 s", r2 and f"{r2['wall_s']:.1f} s", r2 and r2["wall_s"] <= 330,
+        "`make bench-full`")
+    sp = r1 and r2 and r1["wall_s"] / r2["wall_s"]
+    row("its 2-thread speed-up: ≥ 1.8", sp and f"{sp:.2f} ({r1['wall_s']:.1f} / {r2['wall_s']:.1f} s)", sp and sp >= 1.8,
+        "`make bench-full`")
+    mem = r1 and r2 and max(r1["peak_rss_bytes_per_particle"], r2["peak_rss_bytes_per_particle"])
+    row("its peak memory: ≤ 600 bytes per particle", mem and f"{mem}", mem and mem <= 600, "`make bench-full`")
+    for th in (1, 2):
+        w, sed = find(bench, "cost_water", th), find(bench, "cost_sediment", th)
+        q = w and sed and sed["ns_per_particle_step"] / w["ns_per_particle_step"]
+        row(f"a sediment particle's step ≤ 2× a water particle's, {th} thread{'s' if th > 1 else ''}",
+            q and f"{q:.2f}× ({sed['ns_per_particle_step']:.0f} / {w['ns_per_particle_step']:.0f} ns)", q and q <= 2,
+            "`make bench`")
+    g = find(full, "granular_collapse", 2)
+    row("granular collapse to rest, dx = 0.002 m, 2 threads: ≤ 60 s", g and f"{g['wall_s']:.1f} s",
+        g and g["wall_s"] <= 60, "`make bench-full`")
+    sw = val and val["cases"].get("spinewine_dx0.005")
+    sw_wall = sw and sw.get("wall_s")
+    row("Spinewine dx = 0.005 m to 1 s, 2 threads: ≤ 20 min", sw_wall and f"{sw_wall / 60:.1f} min",
+        sw_wall and sw_wall <= 1200, "`make validate-full`")
+    return table(["target", "measured", "met", "command"], rows) + "".join(
+        f"\n\n{name}: measured on {d['measured_on']}, commit {d['commit']}." for name, d in
+        (("`make bench-full`", full), ("`make bench`", bench)) if d)
+
+
+def bench_table(bench):
+    if not bench:
+        return "not measured yet: `make bench`"
+    cases = sorted({r["case"] for r in bench["results"]}, key=[r["case"] for r in bench["results"]].index)
+    rows = []
+    for c in cases:
+        r1, r2 = find(bench, c, 1), find(bench, c, 2)
+        rows.append([c, r1["particles"], r1["steps"], r1["simulated_s"], f"{r1['wall_s']:.1f} / {r2['wall_s']:.1f}",
+                     f"{r1['ns_per_particle_step']:.0f} / {r2['ns_per_particle_step']:.0f}",
+                     f"{r1['ns_per_pair']:.1f}", f"{r1['peak_rss_bytes_per_particle']}"])
+    return (table(["case", "particles", "steps", "simulated (s)", "wall (s), 1 / 2 threads",
+                   "ns per particle per step, 1 / 2", "ns per pair (1)", "bytes/particle (1)"], rows)
+            + f"\n\nMeasured on {bench['measured_on']}, commit {bench['commit']}, {bench['machine']}.")
+
+
+def options_table(opts):
+    if not opts:
+        return "not measured yet: `make bench`"
+    rows = [[r["option"], f"{r['per_step']:.3f}×", f"{r['wall']:.3f}×"] for r in opts["results"]]
+    return (table(["option (against the base run)", "cost per particle-step", "wall time to the same end"], rows)
+            + f"\n\nMedians of {opts['results'][0]['rounds']} interleaved rounds; measured on {opts['measured_on']}, "
+              f"commit {opts['commit']}.")
+
+
+def profile_table(full, case):
+    r1, r2 = find(full, case, 1), find(full, case, 2)
+    if not (r1 and r2):
+        return "not measured yet: `make bench-full`"
+    parts = [("neighbour search (cell sort, Verlet lists)", "neighbours"),
+             ("rate evaluation (EOS, gradient and force passes)", "rates"),
+             ("integration, checks and the implicit solve", "integration"), ("output and other", "output")]
+    rows = [[label, f"{r1['time_share_percent'][k]:.1f} %", f"{r2['time_share_percent'][k]:.1f} %"] for label, k in parts]
+    rows.append(["wall time", f"{r1['wall_s']:.1f} s", f"{r2['wall_s']:.1f} s"])
+    rows.append(["pairs per evaluation; ns per pair", f"{r1['pairs_per_evaluation']}; {r1['ns_per_pair']:.2f}",
+                 f"{r2['pairs_per_evaluation']}; {r2['ns_per_pair']:.2f}"])
+    return table(["part of the step (performance.json)", "1 thread", "2 threads"], rows)
+
+
+def generated():
+    val = load("validation.json")
+    tables = validation_tables(val)
+    peers = json.load(open(os.path.join(SRC, "bench", "peers.json")))
+    full, bench = load("bench_full.json"), load("bench.json")
+    tables["performance"] = performance_table(full, peers)
+    tables["targets"] = targets_table(full, bench, val)
+    tables["bench"] = bench_table(bench)
+    tables["options"] = options_table(load("options.json"))
+    for case in ("sphysics_case1", "dsph_val2d"):
+        tables[f"profile_{case}"] = profile_table(full, case)
+    return tables
+
+
+def main():
+    check = "--check" in sys.argv[1:]
+    tables = generated()
+    stale = []
+    for path in DOCS:
+        text = open(path).read()
+
+        def fill(m):
+            name = m.group(1)
+            if name not in tables:
+                stale.append(f"{os.path.relpath(path, SRC)}: no results for table '{name}'")
+                return m.group(0)
+            body = tables[name]
+            if name == "status" and not path.endswith("README.md"):
+                body = body.replace("(docs/VALIDATION.md#", "(#")
+            return f"<!-- table:{name} -->\n{body}\n<!-- /table:{name} -->"
+
+        new = re.sub(r"<!-- table:([\w.]+) -->\n.*?<!-- /table:\1 -->", fill, text, flags=re.S)
+        if new != text:
+            stale.append(os.path.relpath(path, SRC))
+            if not check:
+                open(path + ".tmp", "w").write(new)
+                os.replace(path + ".tmp", path)
+    if check:
+        for s in stale:
+            print(f"doc_tables: {s} differs from docs/results (run /usr/bin/python3 tools/doc_tables.py)")
+        print("doc tables: " + ("stale" if stale else "every table matches its results file"))
+        sys.exit(1 if stale else 0)
+    for s in stale:
+        print(f"rewrote tables in {s}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,312 @@
+#!/usr/bin/python3
+"""Runs every validation case at the resolution docs/VALIDATION.md quotes and writes one results
+file (JSON): per case its reference, criterion, result table and status. tools/doc_tables.py
+turns that file into the status table of README.md and the result tables of VALIDATION.md.
+
+  validate.py --sedsph BIN --tests DIR --out RESULTS.json [--full] [--only NAME ...] [--threads N] [--runs DIR]
+
+DIR holds the validation CTest binaries (build/tests). Without --full the long resolutions are
+left out (Spinewine at dx = 0.005 m, the Bingham channel at 30 and 40 across, the collapse at
+dx = 0.001 m); their earlier entries in RESULTS.json are kept. The runs stay in runs/validate/,
+the figures VALIDATION.md shows are copied to docs/figures/. `make validate` and
+`make validate-full` call it."""
+import argparse
+import csv
+import datetime
+import io
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+from contextlib import redirect_stdout
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SRC = os.path.dirname(HERE)
+sys.path.insert(0, HERE)
+import bingham  # noqa: E402
+import hydrostatic  # noqa: E402
+
+PY = "/usr/bin/python3"
+CASES = os.path.join(SRC, "cases")
+KO_L40 = ["numerics.dx=0.00365", "fluid.0.min=[0.001825,0.001825]", "fluid.0.max=[0.147825,0.293825]"]
+SW_COARSE = ["numerics.dx=0.02", "fluid.0.min=[0.01,0.01]", "fluid.0.max=[5.99,0.11]", "fluid.1.min=[0.01,0.11]",
+             "fluid.1.max=[3.01,0.46]"]
+COLLAPSE_DX001 = ["numerics.dx=0.001", "fluid.0.min=[0.0005,0.0005]", "fluid.0.max=[0.0535,0.0325]",
+                  "wall.1.points=[[0.054,0.001],[0.054,0.08]]"]
+
+
+FIGURES = os.path.join(SRC, "docs", "figures")
+
+
+class Runner:
+    def __init__(self, sedsph, tests, threads, runs):
+        self.sedsph, self.tests, self.threads, self.runs = sedsph, tests, threads, runs
+
+    def run(self, name, case, sets=()):
+        out = os.path.join(self.runs, name)
+        cmd = [self.sedsph, "run", os.path.join(CASES, case), "--out", out, "--force", "-q", "--threads",
+               str(self.threads)]
+        for s in sets:
+            cmd += ["--set", s]
+        print("  " + " ".join(cmd[1:]), flush=True)
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        if p.returncode != 0:
+            sys.exit(f"validate.py: {' '.join(cmd)} failed ({p.returncode}):\n{p.stderr}")
+        return out
+
+    def gtest(self, binary):
+        print(f"  {binary}", flush=True)
+        p = subprocess.run([os.path.join(self.tests, binary)], capture_output=True, text=True,
+                           env={**os.environ, "OMP_NUM_THREADS": str(self.threads)})
+        return p.returncode == 0, p.stdout
+
+    def tool(self, *args):
+        p = subprocess.run([PY, *args], capture_output=True, text=True)
+        if p.returncode not in (0, 1):
+            sys.exit(f"validate.py: {' '.join(args)} failed:\n{p.stderr}")
+        return p.stdout
+
+
+def figure(src, name):
+    """Copy a figure of a validation run into docs/figures/ (the one VALIDATION.md shows)."""
+    shutil.copyfile(src, os.path.join(FIGURES, name))
+
+
+def frames_figure(run, name, times, field="speed", extra=()):
+    p = subprocess.run([PY, os.path.join(HERE, "plot_frames.py"), run, "--times", *map(str, times), "--field", field,
+                        "--out", os.path.join(FIGURES, name), *extra], capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit(f"validate.py: plot_frames.py {run} failed:\n{p.stderr}")
+
+
+def number(pattern, text):
+    m = re.search(pattern, text)
+    if not m:
+        sys.exit(f"validate.py: no match for {pattern!r} in:\n{text}")
+    return float(m.group(1))
+
+
+def hydrostatic_tank(r):
+    run = r.run("hydro", "hydrostatic_tank.toml", ["run.end_time=4", "run.output_interval=0.05"])
+    rows, worst = [], 0.0
+    for a, b in ((1, 2), (2, 3), (3, 4)):
+        with redirect_stdout(io.StringIO()):
+            e = hydrostatic.analyse(run, a, b)
+        rows.append([f"{a}–{b} s", f"{100 * e:.2f} %", "≤ 2 %", "yes" if e <= 0.02 else "no"])
+        worst = max(worst, e)
+    frames_figure(run, "hydrostatic_pressure.png", [4.0], field="pressure")
+    ok, text = r.gtest("test_hydrostatic")
+    e20 = number(r"worst layer error below the top three layers = ([0-9.]+) %", text)
+    rows.append(["1–2 s, dx = 0.02 m (CTest)", f"{e20:.2f} %", "≤ 2 %", "yes" if ok else "no"])
+    return {"columns": ["window (dx = 0.01 m unless marked)", "largest layer error below the top three",
+                        "criterion", "met"],
+            "rows": rows, "measured": f"{100 * worst:.2f} % (largest, 1–4 s)", "met": worst <= 0.02 and ok}
+
+
+def poiseuille(r):
+    ok, text = r.gtest("test_poiseuille")
+    rows = []
+    for m in re.finditer(r"poiseuille dx=([0-9.e-]+) \((\w+) viscosity, (\d+) steps\): L-inf error / peak = ([0-9.]+) %",
+                         text):
+        across = round(1e-3 / float(m.group(1)))
+        rows.append([f"{across} across, {m.group(2)}", m.group(3), f"{float(m.group(4)):.4f} %", "≤ 2 %"])
+    worst = max(float(x[2].split()[0]) for x in rows)
+    return {"columns": ["particles across, viscous update", "steps", "L∞ error / peak", "criterion"],
+            "rows": rows, "measured": f"{worst:.4f} % (largest)", "met": ok and worst <= 2}
+
+
+def dambreak(r):
+    rows, status = [], {}
+    for label, sets in (("L/20 (the case)", []), ("L/40", KO_L40)):
+        run = r.run("ko" + label[:4].replace("/", ""), "dambreak_koshizuka.toml", sets)
+        text = r.tool(os.path.join(HERE, "dambreak_front.py"), run)
+        exp = number(r"against the experiment: ([0-9.]+)", text)
+        mps = number(r"MPS computation: ([0-9.]+)", text)
+        mps_max = number(r"MPS computation: [0-9.]+ \(largest ([0-9.]+)\)", text)
+        rows.append([label, f"{exp:.3f}", "no" if exp > 0.1 else "yes", f"{mps:.3f} (largest {mps_max:.3f})",
+                     "yes" if mps <= 0.05 else "no"])
+        if not sets:
+            figure(os.path.join(run, "analysis", "front_ko.png"), "dambreak_front_ko.png")
+        status.setdefault("exp", exp)
+        status.setdefault("mps", mps)
+    return {"columns": ["dx", "MAE z/L vs experiment", "≤ 0.1", "MAE z/L vs MPS computation", "≤ 0.05"],
+            "rows": rows, "measured": f"{status['exp']:.3f} vs experiment; {status['mps']:.3f} vs MPS",
+            "met": False, "met_text": "no (experiment); yes (MPS computation)"}
+
+
+def collapse_numbers(r, run):
+    r.tool(os.path.join(HERE, "analyze_collapse.py"), run)
+    return {q["quantity"]: q for q in csv.DictReader(open(os.path.join(run, "analysis", "summary.csv")))}
+
+
+def collapse_table(r, runs):
+    a = 0.0318 / 0.053
+    cols = [collapse_numbers(r, run) for _, run in runs]
+    spec = [("final run-out (L∞ − l0)/l0", "runout_normalised", lambda v: f"{v / a:.2f}a"),
+            ("final height H∞/h0", "H_inf_over_h0", lambda v: f"{v:.3f}"),
+            ("front stops", "t_stop_over_tstar", lambda v: f"{v:.2f} t*"),
+            ("back half motionless at the end", "still_fraction_back_half", lambda v: f"{100 * v:.0f} %")]
+    crit = {"runout_normalised": "1.2a–1.8a", "H_inf_over_h0": "0.95–1.05", "t_stop_over_tstar": "2.5–4 t*",
+            "still_fraction_back_half": "≥ 50 %"}
+    rows, met = [], True
+    for label, key, fmt in spec:
+        vals = []
+        for c in cols:
+            row = c[key]
+            v = float(row["value"])
+            lo, hi = (float(row.get(k) or "nan") for k in ("reference_low", "reference_high"))
+            lo, hi = (0.5 if lo != lo else lo), (1.0 if hi != hi else hi)  # (no range: the static-zone share)
+            vals.append(fmt(v))
+            met &= lo <= v <= hi
+        rows.append([label, *vals, crit[key]])
+    head = cols[0]
+    measured = (f"{float(head['runout_normalised']['value']) / a:.2f}a, {float(head['H_inf_over_h0']['value']):.3f} h0, "
+                f"{float(head['t_stop_over_tstar']['value']):.2f} t*")
+    return {"columns": ["quantity", *[n for n, _ in runs], "reference"], "rows": rows, "measured": measured,
+            "met": met}
+
+
+def granular_collapse(r):
+    run = r.run("collapse", "granular_collapse.toml")
+    res = collapse_table(r, [("dx = 0.002 m (the case)", run)])
+    for f in ("collapse_profiles.png", "collapse_front.png"):
+        figure(os.path.join(run, "analysis", f), f)
+    return res
+
+
+def granular_collapse_fine(r):
+    return collapse_table(r, [("dx = 0.001 m", r.run("collapse_dx001", "granular_collapse.toml", COLLAPSE_DX001))])
+
+
+def bingham_runs(r, ns):
+    rows, worst = [], 0.0
+    for n in ns:
+        dx = 1e-3 / n
+        sets = [] if n == 20 else [f"numerics.dx={dx!r}", f"fluid.0.min=[0.0,{dx / 2!r}]",
+                                   f"fluid.0.max=[0.001,{1e-3 - dx / 2!r}]"]
+        run = r.run(f"bingham{n}", "bingham_channel.toml", sets)
+        with redirect_stdout(io.StringIO()):
+            res = bingham.analyse(run)
+        e = res["linf_error_over_peak"]
+        if n == 20:
+            frames_figure(run, "bingham_speed.png", [1.0])
+        worst = max(worst, e)
+        rows.append([f"{n}" + (" (the case)" if n == 20 else ""), f"{100 * e:.2f} %",
+                     f"{1e3 * res['plug_half_width']:.4f} mm", f"{1e3 * res['plug_half_width_exact']:.4f} mm",
+                     "≤ 3 %"])
+    return {"columns": ["particles across", "L∞ error / peak (steady)", "plug half-width", "exact", "criterion"],
+            "rows": rows, "measured": rows[0][1] + f" at {ns[0]} across", "met": worst <= 0.03}
+
+
+def bingham_channel(r):
+    return bingham_runs(r, [20])
+
+
+def bingham_channel_fine(r):
+    return bingham_runs(r, [30, 40])
+
+
+def still_water_bed(r):
+    ok, text = r.gtest("test_still_water_bed")
+    move = number(r"largest bed-surface movement ([0-9.]+) mm", text)
+    half = number(r"\(dx/2 = ([0-9.]+) mm\)", text)
+    floor = number(r"\(([+-][0-9.]+) %\)", text)
+    rows = [["largest bed-surface movement in 2 s", f"{move:.2f} mm", f"≤ dx/2 = {half:.1f} mm"],
+            ["floor pressure against the weight above it", f"{floor:+.2f} %", "within 3 %"]]
+    return {"columns": ["quantity (dx = 0.01 m)", "measured", "criterion"], "rows": rows,
+            "measured": f"{move:.2f} mm bed movement", "met": ok}
+
+
+def spinewine(r):
+    ok, text = r.gtest("test_spinewine")
+    rows = []
+    for m in re.finditer(r"fixed bed dx=([0-9.]+) t=([0-9.]+) s: RSM water surface vs Ritter ([0-9.]+), front ([0-9.]+) m "
+                         r"\(Ritter ([0-9.]+) m\)", text):
+        rows.append([f"fixed bed, dx = {m.group(1)} m, t = {m.group(2)} s", f"RSM {m.group(3)} vs Ritter",
+                     f"front {m.group(4)} m (Ritter {m.group(5)} m)"])
+    fixed = r.run("spinewine_fixed", "spinewine_dambreak.toml", SW_COARSE + ["phase.1.frozen=true", "run.end_time=1.0"])
+    r.tool(os.path.join(HERE, "spinewine.py"), "ritter", fixed)
+    figure(os.path.join(fixed, "analysis", "ritter.png"), "spinewine_fixed_bed_ritter.png")
+    m = re.search(r"spinewine dx=([0-9.]+) to t=([0-9.]+) s: (\d+) steps, mass change water ([0-9.e+-]+) sand "
+                  r"([0-9.e+-]+), highest sand above the water surface ([+-][0-9.]+) m", text)
+    rows.append([f"movable bed, dx = {m.group(1)} m, to {m.group(2)} s (CTest)",
+                 f"mass change {float(m.group(4)):.0e} / {float(m.group(5)):.0e}",
+                 f"sand {m.group(6)} m above the water surface"])
+    return {"columns": ["set-up", "result", "also"], "rows": rows,
+            "measured": "mass, escape and sand checks hold" if ok else "a check failed", "met": ok,
+            "met_text": "checks only"}
+
+
+def spinewine_fine(r):
+    run = r.run("spinewine", "spinewine_dambreak.toml", ["run.end_time=1.0"])
+    text = r.tool(os.path.join(HERE, "spinewine.py"), "checks", run)
+    r.tool(os.path.join(HERE, "spinewine.py"), "analyze", run)
+    rels = re.findall(r"relative change ([0-9.e+-]+)", text)
+    above = number(r"above the local water surface: ([+-][0-9.]+) m", text)
+    esc = int(number(r"escaped particles: (\d+)", text))
+    rows = [["to 1 s", f"mass change {' / '.join(rels)}, {esc} escaped", f"sand {above:+.4f} m above the water surface"]]
+    for line in open(os.path.join(run, "analysis", "erosion.csv")).read().splitlines()[1:]:
+        t, er, dep, front = (float(x) for x in line.split(","))
+        if any(abs(t - x) < 1e-3 for x in (0.25, 0.5, 0.75, 1.0)):
+            rows.append([f"t = {t:.2f} s", f"eroded {er:.4f} m²/m, above the initial bed {dep:.4f} m²/m",
+                         f"water front {front:.3f} m"])
+    for t in ("0.5", "1"):
+        figure(os.path.join(run, "analysis", f"spinewine_t{t}.png"), f"spinewine_dx005_t{t}.png")
+    ok = "all checks hold" in text
+    wall = json.load(open(os.path.join(run, "performance.json")))["wall_s"]
+    return {"columns": ["dx = 0.005 m (the case)", "result", "also"], "rows": rows, "wall_s": round(wall, 1),
+            "measured": "mass, escape and sand checks hold" if ok else "a check failed", "met": ok,
+            "met_text": "checks only"}
+
+
+# (name, function, only with --full)
+REGISTRY = [
+    ("hydrostatic_tank", hydrostatic_tank, False), ("poiseuille", poiseuille, False),
+    ("dambreak_koshizuka", dambreak, False), ("granular_collapse", granular_collapse, False),
+    ("granular_collapse_dx0.001", granular_collapse_fine, True), ("bingham_channel", bingham_channel, False),
+    ("bingham_channel_30_40", bingham_channel_fine, True), ("still_water_bed", still_water_bed, False),
+    ("spinewine", spinewine, False), ("spinewine_dx0.005", spinewine_fine, True),
+]
+
+
+def write(results, path):
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        json.dump(results, f, indent=1, ensure_ascii=False)
+        f.write("\n")
+    os.replace(tmp, path)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--sedsph", required=True)
+    ap.add_argument("--tests", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--full", action="store_true")
+    ap.add_argument("--only", nargs="*")
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--runs", default=os.path.join(SRC, "runs", "validate"), help="where the runs are kept")
+    a = ap.parse_args()
+    old = json.load(open(a.out)) if os.path.exists(a.out) else {"cases": {}}
+    commit = subprocess.run(["git", "-C", SRC, "rev-parse", "--short", "HEAD"], capture_output=True,
+                            text=True).stdout.strip()
+    today = datetime.date.today().isoformat()
+    r = Runner(a.sedsph, a.tests, a.threads, a.runs)
+    os.makedirs(a.runs, exist_ok=True)
+    for name, fn, long_run in REGISTRY:
+        if (a.only and name not in a.only) or (long_run and not a.full):
+            continue
+        print(f"{name}:", flush=True)
+        res = fn(r)
+        res["met"] = bool(res["met"])
+        res["measured_on"], res["commit"] = today, commit
+        old["cases"][name] = res
+        print(f"  {res['measured']} ({'met' if res['met'] else res.get('met_text', 'not met')})", flush=True)
+        write(old, a.out)  # after each case, so an interrupted run keeps what it measured
+    print(f"results in {a.out}; tables: {PY} tools/doc_tables.py")
+
+
+if __name__ == "__main__":
+    main()
