@@ -32,6 +32,12 @@ add_test(NAME validation_collapse_case COMMAND /usr/bin/python3 ${CMAKE_CURRENT_
 # The Bingham channel at its own 20 across against the exact solution (about 4 min on one thread).
 add_test(NAME validation_bingham_case COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bingham_case.py
          $<TARGET_FILE:sedsph> ${CMAKE_SOURCE_DIR})
+# The repulsive walls as SPHysics2D codes them: a column at rest keeps its bottom row (about 20 s),
+# and SPHysics2D's Case1 front against SPHysics2D's own run (about 40 s on one thread).
+add_test(NAME validation_resting_column COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_resting_column.py
+         $<TARGET_FILE:sedsph> ${CMAKE_SOURCE_DIR})
+add_test(NAME validation_sphysics2d_front COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sphysics2d_front.py
+         $<TARGET_FILE:sedsph> ${CMAKE_SOURCE_DIR})
 # The same input and thread count give the same outputs, byte for byte (three runs on two threads).
 add_test(NAME repeatable_runs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_repeatable.py
          $<TARGET_FILE:sedsph> ${CMAKE_SOURCE_DIR})
@@ -53,5 +59,6 @@ add_test(NAME profile_tools COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}
 set_tests_properties(validation_bingham_case PROPERTIES COST 300)
 set_tests_properties(validation_test_spinewine PROPERTIES COST 200)
 set_tests_properties(validation_test_still_water_bed PROPERTIES COST 60)
+set_tests_properties(validation_sphysics2d_front PROPERTIES COST 50)
 get_property(SEDSPH_ALL_TESTS DIRECTORY PROPERTY TESTS)
 set_tests_properties(${SEDSPH_ALL_TESTS} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")

@@ -27,6 +27,12 @@ SRC = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 import bingham  # noqa: E402
 import hydrostatic  # noqa: E402
+import sedsph_io  # noqa: E402
+
+import matplotlib  # noqa: E402
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 
 PY = "/usr/bin/python3"
 CASES = os.path.join(SRC, "cases")
@@ -46,7 +52,7 @@ class Runner:
 
     def run(self, name, case, sets=()):
         out = os.path.join(self.runs, name)
-        cmd = [self.sedsph, "run", os.path.join(CASES, case), "--out", out, "--force", "-q", "--threads",
+        cmd = [self.sedsph, "run", case if os.path.isabs(case) else os.path.join(CASES, case), "--out", out, "--force", "-q", "--threads",
                str(self.threads)]
         for s in sets:
             cmd += ["--set", s]
@@ -150,18 +156,20 @@ def collapse_table(r, runs):
             ("back half motionless at the end", "still_fraction_back_half", lambda v: f"{100 * v:.0f} %")]
     crit = {"runout_normalised": "1.2a–1.8a", "H_inf_over_h0": "0.95–1.05", "t_stop_over_tstar": "2.5–4 t*",
             "still_fraction_back_half": "≥ 50 %"}
-    rows, met = [], True
+    rows, met_first = [], []
     for label, key, fmt in spec:
         vals = []
-        for c in cols:
+        for n, c in enumerate(cols):
             row = c[key]
             v = float(row["value"])
             lo, hi = (float(row.get(k) or "nan") for k in ("reference_low", "reference_high"))
             lo, hi = (0.5 if lo != lo else lo), (1.0 if hi != hi else hi)  # (no range: the static-zone share)
             vals.append(fmt(v))
-            met &= lo <= v <= hi
+            if n == 0:  # the criteria are the case's (its first column)
+                met_first.append(lo <= v <= hi)
         rows.append([label, *vals, crit[key]])
     head = cols[0]
+    met = all(met_first)
     measured = (f"{float(head['runout_normalised']['value']) / a:.2f}a, {float(head['H_inf_over_h0']['value']):.3f} h0, "
                 f"{float(head['t_stop_over_tstar']['value']):.2f} t*")
     return {"columns": ["quantity", *[n for n, _ in runs], "reference"], "rows": rows, "measured": measured,
@@ -170,7 +178,8 @@ def collapse_table(r, runs):
 
 def granular_collapse(r):
     run = r.run("collapse", "granular_collapse.toml")
-    res = collapse_table(r, [("dx = 0.002 m (the case)", run)])
+    guide = r.run("collapse_guide", "granular_collapse.toml", ['boundary.repulsion="guide"'])
+    res = collapse_table(r, [("dx = 0.002 m (the case)", run), ("the guide's repulsive walls", guide)])
     for f in ("collapse_profiles.png", "collapse_front.png"):
         figure(os.path.join(run, "analysis", f), f)
     return res
@@ -178,6 +187,84 @@ def granular_collapse(r):
 
 def granular_collapse_fine(r):
     return collapse_table(r, [("dx = 0.001 m", r.run("collapse_dx001", "granular_collapse.toml", COLLAPSE_DX001))])
+
+
+SPH_DATA = os.path.join(SRC, "..", "shared", "data", "sphysics2d_case1_front.csv")
+BENCH_CASES = os.path.join(SRC, "bench", "cases")
+
+
+def front_errors(run):
+    """Largest relative difference of the front (largest x of a fluid particle) from SPHysics2D's,
+    to 0.20 s and over every time of the file; and the curves for the figure."""
+    rows = [line for line in open(SPH_DATA) if not line.startswith("#")][1:]
+    ref = np.array([[float(x) for x in line.split(",")[:2]] for line in rows])
+    early, every, curve = 0.0, 0.0, []
+    for t, path in sedsph_io.frame_list(run)[1:]:
+        k = int(np.argmin(np.abs(ref[:, 0] - t)))
+        if abs(ref[k, 0] - t) > 0.005:
+            continue
+        fr = sedsph_io.read_frame(path)
+        front = fr["points"][fr["phase"].ravel() >= 0, 0].max()
+        err = abs(front / ref[k, 1] - 1)
+        curve.append((t, front))
+        every = max(every, err)
+        if t <= 0.2 + 1e-9:
+            early = max(early, err)
+    return early, every, np.array(curve), ref
+
+
+def sphysics2d_case1(r):
+    # each row adds one of SPHysics2D's differences to the row above; the last is the bench case
+    base = ['boundary.repulsion="guide"', "boundary.wall_viscosity=0", "numerics.tensile_correction=false",
+            'numerics.xsph_stages="both"', 'fluid.0.lattice="square"', "fluid.0.min=[0.01293,0.00293]",
+            "fluid.0.max=[1.00707,2.00707]", "numerics.h_factor=1.83876", 'numerics.start_mass="rest"',
+            "run.end_time=0.68"]
+    steps = [("MODEL.md §8 as the guide prints it; square lattice, XSPH in both half steps", []),
+             ('+ `boundary.repulsion = "sphysics2d"`', ['boundary.repulsion="sphysics2d"']),
+             ("+ `boundary.wall_viscosity = 1e-5`", ["boundary.wall_viscosity=1e-5"]),
+             ("+ `numerics.tensile_correction = true`", ["numerics.tensile_correction=true"]),
+             ('+ `numerics.xsph_stages = "predictor"`', ['numerics.xsph_stages="predictor"']),
+             ("+ the staggered lattice, h = 0.92·√2·0.02 m, the compressed start (the bench case)", None)]
+    rows, sets, last = [], list(base), None
+    for n, (label, extra) in enumerate(steps):
+        sets = ["run.end_time=0.68"] if extra is None else sets + extra
+        run = r.run(f"case1_{n}", os.path.join(BENCH_CASES, "dambreak_sphysics_case1.toml"), sets)
+        early, every, curve, ref = front_errors(run)
+        rows.append([label, f"{100 * early:.2f} %", f"{100 * every:.2f} %"])
+        last = (early, every, curve, ref)
+    early, every, curve, ref = last
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.plot(ref[:, 0], ref[:, 1], "ko", ms=3, label="SPHysics2D's run of its Case1")
+    ax.plot(curve[:, 0], curve[:, 1], "-", label="sedsph, bench/cases/dambreak_sphysics_case1.toml")
+    ax.set_xlabel("t (s)"); ax.set_ylabel("front x (m)"); ax.legend(); fig.tight_layout()
+    fig.savefig(os.path.join(FIGURES, "sphysics2d_case1_front.png"), dpi=120)
+    plt.close(fig)
+    return {"columns": ["walls and scheme", "largest front difference to 0.20 s", "to 0.68 s"], "rows": rows,
+            "measured": f"{100 * every:.2f} % (largest to 0.68 s; {100 * early:.2f} % to 0.20 s)",
+            "met": every <= 0.01, "met_text": "no (1 %); within SPHysics2D's own precision spread"}
+
+
+def resting_column(r):
+    rows, worst_case = [], None
+    for form in ("sphysics2d", "guide"):
+        run = r.run(f"resting_{form}", "resting_column.toml", [f'boundary.repulsion="{form}"'])
+        frames = sedsph_io.frame_list(run)
+        f0 = sedsph_io.read_frame(frames[0][1])
+        fluid0 = f0["phase"].ravel() >= 0
+        z0 = f0["points"][:, 1]
+        zmin = z0[fluid0].min()
+        bottom = f0["id"].ravel()[fluid0 & (z0 < zmin + 1e-9)]
+        worst, mean = 0.0, 0.0
+        for _, path in frames:
+            fr = sedsph_io.read_frame(path)
+            dz = np.abs(fr["points"][np.isin(fr["id"].ravel(), bottom), 1] - zmin) / 0.01
+            worst, mean = max(worst, dz.max()), max(mean, dz.mean())
+        rows.append([f'`repulsion = "{form}"`' + (" (the case)" if form == "sphysics2d" else ""),
+                     f"{worst:.3f} dx", f"{mean:.3f} dx", "≤ 0.25 dx"])
+        if worst_case is None:
+            worst_case = worst
+    return {"columns": ["walls", "bottom row: largest movement in 1 s", "its mean", "criterion"], "rows": rows,
+            "measured": f"{worst_case:.3f} dx", "met": worst_case <= 0.25}
 
 
 def bingham_runs(r, ns):
@@ -264,6 +351,7 @@ def spinewine_fine(r):
 # (name, function, only with --full)
 REGISTRY = [
     ("hydrostatic_tank", hydrostatic_tank, False), ("poiseuille", poiseuille, False),
+    ("resting_column", resting_column, False), ("sphysics2d_case1", sphysics2d_case1, False),
     ("dambreak_koshizuka", dambreak, False), ("granular_collapse", granular_collapse, False),
     ("granular_collapse_dx0.001", granular_collapse_fine, True), ("bingham_channel", bingham_channel, False),
     ("bingham_channel_30_40", bingham_channel_fine, True), ("still_water_bed", still_water_bed, False),

@@ -322,6 +322,10 @@ Config build_config(const toml::table& top, const std::string& file) {
                                                 {"fourtakas", DensityDiffusion::Fourtakas}});
     cfg.diffusion_delta = r.number("density_diffusion_delta", 0.1, 0.0, 1.0);
     cfg.xsph = r.number("xsph", 0.0, 0.0, 1.0);
+    cfg.xsph_stages =
+        r.choice<XsphStages>("xsph_stages", XsphStages::Both,
+                             {{"both", XsphStages::Both}, {"predictor", XsphStages::Predictor}});
+    cfg.tensile_correction = r.boolean("tensile_correction", false);
     cfg.shifting = r.number("shifting", 0.0, 0.0, 10.0);
     cfg.interface_k = r.number("interface_k", 0.08, 0.0, 1.0);
     cfg.hydrostatic_init = r.boolean("hydrostatic_init", true);
@@ -358,8 +362,16 @@ Config build_config(const toml::table& top, const std::string& file) {
                                              {"extrapolated", BoundaryMethod::Extrapolated}});
     if (r.has("still_water_level")) cfg.swl = r.number("still_water_level", 0.0);
     cfg.still_depth = r.number("still_depth", 0.0, 0.0);
-    cfg.refined_a = r.boolean("refined_coefficient", false);
-    cfg.epsilon_u_factor = r.number("epsilon_u_factor", 20.0, 0.0, 1e3);
+    if (r.has("refined_coefficient"))
+      r.fail(r.node("refined_coefficient"), "refined_coefficient",
+             "replaced by boundary.repulsion = \"sphysics2d\" (SPHysics2D's refined coefficient, "
+             "applied while the particle recedes, with its eps(z) and eps(u))");
+    cfg.repulsion = r.choice<RepulsionForm>(
+        "repulsion", RepulsionForm::Guide,
+        {{"guide", RepulsionForm::Guide}, {"sphysics2d", RepulsionForm::SPHysics2D}});
+    const bool sph = cfg.repulsion == RepulsionForm::SPHysics2D;
+    cfg.epsilon_u_factor = r.number("epsilon_u_factor", sph ? 40.0 : 20.0, 0.0, 1e3);
+    cfg.wall_viscosity = r.number("wall_viscosity", 0.0, 0.0, 1e3);
     cfg.no_slip = r.boolean("no_slip", true);
     cfg.wall_shear = r.boolean("wall_shear", false);
     r.finish();
@@ -452,6 +464,8 @@ Config build_config(const toml::table& top, const std::string& file) {
     b.min = r.vec("min", std::nullopt);
     b.max = r.vec("max", std::nullopt);
     b.velocity = r.vec("velocity", Vec{});
+    b.lattice = r.choice<Lattice>("lattice", Lattice::Square,
+                                  {{"square", Lattice::Square}, {"staggered", Lattice::Staggered}});
     for (int k = 0; k < kDim; ++k)
       if (!(b.max[k] - b.min[k] >= cfg.dx))
         r.fail(r.node("max"), "max",
@@ -525,7 +539,10 @@ std::size_t estimate_particles(const Config& cfg) {
   double n = 0;
   for (const auto& b : cfg.blocks) {
     double cells = 1;
-    for (int k = 0; k < kDim; ++k) cells *= std::floor((b.max[k] - b.min[k]) / cfg.dx + 1e-9);
+    for (int k = 0; k < kDim; ++k)
+      cells *= b.lattice == Lattice::Staggered
+                   ? (b.max[k] - b.min[k]) / (std::sqrt(2.0) * cfg.dx) * (k == 0 ? 1 : 2) + 1
+                   : std::floor((b.max[k] - b.min[k]) / cfg.dx + 1e-9);
     n += cells;
   }
   for (const auto& w : cfg.walls)
@@ -596,6 +613,8 @@ std::string to_toml(const Config& c) {
           {"density_diffusion", diff},
           {"density_diffusion_delta", c.diffusion_delta},
           {"xsph", c.xsph},
+          {"xsph_stages", c.xsph_stages == XsphStages::Predictor ? "predictor" : "both"},
+          {"tensile_correction", c.tensile_correction},
           {"shifting", c.shifting},
           {"interface_k", c.interface_k},
           {"hydrostatic_init", c.hydrostatic_init},
@@ -613,7 +632,8 @@ std::string to_toml(const Config& c) {
                                                                : "extrapolated";
   toml::table b{{"method", method},
                 {"still_depth", c.still_depth},
-                {"refined_coefficient", c.refined_a},
+                {"repulsion", c.repulsion == RepulsionForm::SPHysics2D ? "sphysics2d" : "guide"},
+                {"wall_viscosity", c.wall_viscosity},
                 {"epsilon_u_factor", c.epsilon_u_factor},
                 {"no_slip", c.no_slip},
                 {"wall_shear", c.wall_shear}};
@@ -647,10 +667,12 @@ std::string to_toml(const Config& c) {
   t.insert("phase", phases);
   toml::array blocks;
   for (const auto& bl : c.blocks)
-    blocks.push_back(toml::table{{"phase", bl.phase},
-                                 {"min", vec(bl.min)},
-                                 {"max", vec(bl.max)},
-                                 {"velocity", vec(bl.velocity)}});
+    blocks.push_back(
+        toml::table{{"phase", bl.phase},
+                    {"min", vec(bl.min)},
+                    {"max", vec(bl.max)},
+                    {"velocity", vec(bl.velocity)},
+                    {"lattice", bl.lattice == Lattice::Staggered ? "staggered" : "square"}});
   t.insert("fluid", blocks);
   toml::array walls;
   for (const auto& w : c.walls) {

@@ -18,6 +18,8 @@ enum class PressureForm { Grenier, Symmetric };
 // pairs between Newtonian phases, and their walls, then stay explicit with their own bound on dt).
 enum class ImplicitScope { All, Sediment };
 enum class ViscousUpdate { Explicit, Implicit };
+enum class RepulsionForm { Guide, SPHysics2D };
+enum class XsphStages { Both, Predictor };
 enum class BoundaryMethod { Repulsive, Dynamic, Extrapolated };
 enum class DensityDiffusion { None, MolteniColagrossi, Fourtakas };
 enum class Rheology { Newtonian, HBP };
@@ -56,10 +58,16 @@ struct PhaseConfig {
   bool is_sediment() const { return rheology == Rheology::HBP; }
 };
 
+// A block's lattice: "square" (spacing dx, at the cells' centres), or "staggered", SPHysics2D's
+// BCC start: rows s/2 apart from min_z + s/2, s = sqrt(2) dx, alternately at min_x + s/2 + i s
+// and min_x + i s, up to max (inclusive): the same particle density 1/dx^2.
+enum class Lattice { Square, Staggered };
+
 struct BlockConfig {
   std::string phase;
   int phase_index = 0;
   Vec min, max, velocity;
+  Lattice lattice = Lattice::Square;
   int line = 0;  // source line, for diagnostics
 };
 
@@ -107,7 +115,9 @@ struct Config {
   double artificial_alpha = 0;  // Monaghan artificial viscosity; 0 -> off
   DensityDiffusion diffusion = DensityDiffusion::None;
   double diffusion_delta = 0.1;
-  double xsph = 0;            // XSPH epsilon; 0 -> off
+  double xsph = 0;                            // XSPH epsilon; 0 -> off
+  XsphStages xsph_stages = XsphStages::Both;  // XSPH in both half steps, or the predictor only
+  bool tensile_correction = false;            // Monaghan's tensile correction as SPHysics2D has it
   double shifting = 0;        // particle shifting coefficient A (Lind et al. 2012); 0 -> off
   double interface_k = 0.08;  // R_ij (P-11)
   bool hydrostatic_init = true;
@@ -125,9 +135,10 @@ struct Config {
   double swl =
       std::numeric_limits<double>::quiet_NaN();  // still-water level for eps(z); NaN -> eps(z)=1
   double still_depth = 0;
-  bool refined_a = false;        // SPHysics2D's refined repulsion coefficient
-  double epsilon_u_factor = 20;  // the guide's 20 (SPHysics2D's code: 40)
-  bool no_slip = true;           // boundary particles in the viscous sum (Morris extrapolation)
+  RepulsionForm repulsion = RepulsionForm::Guide;  // MODEL.md §8 as printed, or SPHysics2D's code
+  double epsilon_u_factor = 20;                    // the guide's 20 (SPHysics2D's code: 40)
+  double wall_viscosity = 0;  // SPHysics2D's visc_wall on repulsive walls (m^2/s; 0: none)
+  bool no_slip = true;        // boundary particles in the viscous sum (Morris extrapolation)
   bool wall_shear = false;  // no-slip walls also enter the velocity gradient (shear rate at walls)
   // [checks]
   double dt_min = 1e-9;

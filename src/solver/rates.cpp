@@ -327,7 +327,7 @@ enum class FusedSums { None, Strain, Gradient, StrainConc };
 template <PhaseMix Mix, FusedSums Fused, bool Extras, bool Xsph>
 struct ForcePass {
   static constexpr bool FusedSps = Fused != FusedSums::None;
-  // W itself (not its gradient) enters only XSPH and shifting
+  // W itself (not its gradient) enters only XSPH, shifting and the tensile correction
   static constexpr bool kNeedsKernelValue =
       Xsph || Fused == FusedSums::StrainConc;  // (a case with shifting has Xsph)
   const Particles& p;
@@ -348,6 +348,7 @@ struct ForcePass {
   bool yield_divergence;  // sediment-sediment pairs carry the particles' yield stresses in sps_in
   const SymTensor* yield_L;  // ... through the renormalised kernel gradient, (L_i + L_j)/2 grad W
   double inv_w_dx;           // numerics.shifting: 1 / W(dx), for the tensile term (0: no shifting)
+  double inv_w_dp = 0;       // numerics.tensile_correction: 1 / W(dp) (0: off)
   bool lanes_on = true;  // the pair loop's lanes where kLanes allows them (Simulation::set_lanes)
   // Copies of the constants that the fluid pair function reads: members by value, so that on the
   // pair loop's copy of the pass they stay in registers (core/pair_loop.hpp).
@@ -369,7 +370,8 @@ struct ForcePass {
     std::uint8_t phase;
     double mass, rho, inv_rho, p_rho2, sound, press;
     Vec vel;
-    double volume;  // m_i / rho_i (the fused SPS gradient)
+    double volume;   // m_i / rho_i (the fused SPS gradient)
+    double tensile;  // R_i of the tensile correction (0 without it)
   };
   Side context(std::size_t i) const {
     return {i,
@@ -382,7 +384,8 @@ struct ForcePass {
             in.sound[i],
             out.press[i],
             p.vel[i],
-            FusedSps ? p.mass[i] / p.rho[i] : 0.0};
+            FusedSps ? p.mass[i] / p.rho[i] : 0.0,
+            inv_w_dp > 0 ? in.tensile[i] : 0.0};
   }
   ForceTotals* thread_totals = nullptr;  // this tile's thread's slot (bind_thread)
   void bind_thread(int t) { thread_totals = &totals[static_cast<std::size_t>(t)]; }
@@ -458,6 +461,7 @@ struct ForcePass {
     double sound() const { return f.in.sound[j]; }
     const Vec& vel() const { return f.p.vel[j]; }
     const SymTensor& sps() const { return f.sps_in[j]; }
+    double tensile() const { return f.in.tensile[j]; }
   };
   // The arrays that the lanes read, as plain pointers: the loop keeps them in a local of its own
   // (lane_view, once per tile), which its vector stores cannot alias (a member would be
@@ -467,6 +471,7 @@ struct ForcePass {
     const Vec* vel;
     const double *sps_xx, *sps_xz, *sps_zz;  // (in.sps_*: sps_in by component)
     const std::uint8_t* kind;
+    const double* tensile;  // (in.tensile: empty without the tensile correction)
   };
   LaneView lane_view() const {
     return {p.mass.data(),
@@ -479,7 +484,8 @@ struct ForcePass {
             in.sps_xx.data(),
             in.sps_xz.data(),
             in.sps_zz.data(),
-            reinterpret_cast<const std::uint8_t*>(p.kind.data())};
+            reinterpret_cast<const std::uint8_t*>(p.kind.data()),
+            in.tensile.data()};
   }
   struct JLanes {
     const LaneView& v;
@@ -496,6 +502,7 @@ struct ForcePass {
       return {load_lanes(v.sps_xx, k, count), load_lanes(v.sps_xz, k, count),
               load_lanes(v.sps_zz, k, count)};
     }
+    Lanes tensile() const { return load_lanes(v.tensile, k, count); }
   };
 
   // The pair loop's lanes (core/pair_loop.hpp): a one-phase Newtonian pass without the extras,
@@ -668,6 +675,8 @@ struct ForcePass {
     if constexpr (kMany)
       if (interface)
         R = pair::interface_term(interface_k, pi.rho0, pj.rho0, si.press, jd.press(), inv_rho_ij);
+    if constexpr (Xsph)  // (the Xsph variant has W)
+      if (inv_w_dp > 0) R += pair::tensile_term(si.tensile + jd.tensile(), nb.W * inv_w_dp);
     S fr = pressure_grenier
                ? pair::pressure_factor_grenier(1.0, si.press, jd.press(), inv_rho_ij, R, F)
                : pair::pressure_factor(1.0, si.p_rho2, jd.p_rho2(), R, F);
@@ -801,7 +810,11 @@ struct ForcePass {
         const Vec t{{n[1], -n[0]}};
         const double psi = dot(rij, n), xi = dot(rij, t);
         const double uperp = dot(uij, n);
-        a.a += n * wall.magnitude(psi, xi, uperp, in.sound[i], p.pos[i][1], p.spacing[j]);
+        a.a += n * wall.magnitude(psi, xi, uperp, in.sound[i], p.pos[i][1], p.spacing[j],
+                                  p.pos[j][1], dot(p.vel[j], p.vel[j]));
+        if (cfg.wall_viscosity > 0)  // SPHysics2D's wall viscosity, from the same wall particles
+          a.a += uij * pair::wall_viscosity_factor(p.mass[i] * in.inv_rho[i], cfg.wall_viscosity,
+                                                   r2, F, inv_r2e);
       }
       if (p.no_slip[j]) {
         const double beta = no_slip_ratio(p, j, rij, cfg.dx);
@@ -915,6 +928,7 @@ struct ForcePass {
   pair_in_.inv_rho[i] = inv_rho;
   pair_in_.p_rho2[i] = p.press[i] * inv_rho * inv_rho;
   pair_in_.sound[i] = eos_[p.phase[i]].sound_speed(p.rho[i]);
+  if (cfg_.tensile_correction) pair_in_.tensile[i] = pair::tensile_coefficient(pair_in_.p_rho2[i]);
 }
 
 // Pass 1: shear rates, viscosities, yield stresses, SPS stresses and concentrations from the
@@ -954,6 +968,7 @@ void Simulation::compute_rates(double /*t*/) {
   const std::size_t n = p.size();
   // pressure from the EOS, and the per-particle inputs of the force pass
   pair_in_.resize(n);
+  if (cfg_.tensile_correction) pair_in_.tensile.resize(n);
   // (the lanes read the SPS stress by component)
   const bool sps_components = lanes_ && lanes_force_ && cfg_.sps;
   const std::vector<SymTensor>& sps_in = lagged_sps_ ? p.sps_lagged : p.sps;
@@ -1036,6 +1051,8 @@ void Simulation::compute_rates(double /*t*/) {
             yield_L_.data(),
             cfg_.shifting > 0 ? 1.0 / kernel.W(cfg_.dx) : 0.0};
       f.lanes_on = lanes_;
+      if (cfg_.tensile_correction)
+        f.inv_w_dp = 1.0 / kernel.W(pair::tensile_spacing(cfg_.kernel) * h);
       if (serial_)
         for_each_pair(SerialPolicy{}, neighbours_, p.pos, kernel, f);
       else
@@ -1043,8 +1060,8 @@ void Simulation::compute_rates(double /*t*/) {
     };
     const bool extras = force_pass_extras();
     auto force_pass = [&](auto mix, auto fused) {
-      const bool xsph =
-          cfg_.xsph > 0 || cfg_.shifting > 0;  // (shifting's sums are in the XSPH variant)
+      // (shifting's sums and the tensile correction's W are in the XSPH variant)
+      const bool xsph = cfg_.xsph > 0 || cfg_.shifting > 0 || cfg_.tensile_correction;
       if (extras && xsph)
         force_pass_with(mix, fused, std::true_type{}, std::true_type{});
       else if (extras)

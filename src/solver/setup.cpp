@@ -82,7 +82,10 @@ void add_wall(Particles& p, const WallConfig& w, std::uint16_t motion, double rh
 // round-off tolerance: binning x by floor(x/dx) splits or merges lattice columns whose x sit on
 // the bin edges (x/dx integral up to round-off), which gave merged columns up to three times
 // their start pressure.
-void hydrostatic_densities(Particles& p, const Config& cfg, const std::vector<TaitEOS>& eos) {
+// width: each fluid particle's column width, dx on a square lattice, sqrt(2) dx on the staggered
+// one (whose column then holds both of its interleaved sub-columns).
+void hydrostatic_densities(Particles& p, const Config& cfg, const std::vector<TaitEOS>& eos,
+                           const std::vector<double>& width) {
   const double g = -cfg.gravity[1];
   if (!(g > 0) || cfg.gravity[0] != 0.0) return;
   std::vector<std::size_t> fluid;  // by x
@@ -96,13 +99,20 @@ void hydrostatic_densities(Particles& p, const Config& cfg, const std::vector<Ta
   auto weighing = [&](std::size_t j) {
     return compressed ? p.rho[j] : cfg.phases[p.phase[j]].rho0;
   };
-  auto own = [&](std::size_t j) { return weighing(j) * g * cfg.dx; };  // weight per unit area
+  // weight per unit area of the column: the particle's area dx^2 over the column's width
+  auto own = [&](std::size_t j) {
+    const double w = width[j];
+    return weighing(j) * g * (w == cfg.dx ? cfg.dx : cfg.dx * cfg.dx / w);
+  };
   // The fluid particles of the column around x, as a range of `fluid`.
-  auto column = [&](double x) {
-    auto lo = std::lower_bound(fluid.begin(), fluid.end(), x - 0.5 * cfg.dx - tol,
-                               [&](std::size_t j, double v) { return p.pos[j][0] < v; });
-    auto hi = std::lower_bound(lo, fluid.end(), x + 0.5 * cfg.dx - tol,
-                               [&](std::size_t j, double v) { return p.pos[j][0] < v; });
+  auto column = [&](double x, double w) {
+    auto at = [&](double v) {
+      return std::lower_bound(fluid.begin(), fluid.end(), v,
+                              [&](std::size_t j, double u) { return p.pos[j][0] < u; });
+    };
+    auto lo = at(x - 0.5 * w - tol), hi = at(x + 0.5 * w - tol);
+    // a staggered block's first sub-column has no neighbour to its left: take the right one
+    if (w != cfg.dx && lo == at(x - tol)) hi = at(x + w - tol);
     return std::pair{lo, hi};
   };
   std::vector<double> P(p.size(), 0.0), water(p.size(), 0.0);  // start pressure; its water part
@@ -110,7 +120,7 @@ void hydrostatic_densities(Particles& p, const Config& cfg, const std::vector<Ta
   // densities that weight gives (the second pass changes P by the fluid's compression P/(rho c^2)).
   for (int pass = 0; pass < (compressed ? 2 : 1); ++pass) {
     for (std::size_t i : fluid) {
-      const auto [lo, hi] = column(p.pos[i][0]);
+      const auto [lo, hi] = column(p.pos[i][0], width[i]);
       double weight = 0.5 * own(i), water_weight = 0;
       for (auto it = lo; it != hi; ++it) {
         const std::size_t j = *it;
@@ -151,7 +161,7 @@ void hydrostatic_densities(Particles& p, const Config& cfg, const std::vector<Ta
     if (near != fluid.begin() && xb - p.pos[*std::prev(near)][0] < std::fabs(xc - xb))
       xc = p.pos[*std::prev(near)][0];
     if (!(std::fabs(xc - xb) <= 3.0 * cfg.dx + tol)) continue;
-    const auto [lo, hi] = column(std::fabs(xc - xb) < 0.5 * cfg.dx ? xb : xc);
+    const auto [lo, hi] = column(std::fabs(xc - xb) < 0.5 * cfg.dx ? xb : xc, cfg.dx);
     double weight = 0, zlow = HUGE_VAL, rho_low = 0;
     for (auto it = lo; it != hi; ++it) {
       const std::size_t j = *it;
@@ -181,22 +191,37 @@ Particles create_particles(const Config& cfg, const std::vector<TaitEOS>& eos) {
   p.keep_viscous_guess(false);
   const std::size_t expected = estimate_particles(cfg);
   p.reserve(expected + 16);
+  std::vector<double> width;  // each fluid particle's column width (hydrostatic_densities)
   for (const auto& b : cfg.blocks) {
     const auto& ph = cfg.phases[b.phase_index];
     const double mass = ph.rho0 * std::pow(cfg.dx, kDim);
+    auto add = [&](const Vec& x, double column_width) {
+      p.push(x, b.velocity, ph.rho0, mass, Kind::Fluid, static_cast<std::uint8_t>(b.phase_index));
+      width.resize(p.size(), 0.0);
+      width.back() = column_width;
+    };
+    if (b.lattice == Lattice::Staggered) {  // (config.hpp: SPHysics2D's BCC start)
+      const double s = std::sqrt(2.0) * cfg.dx, tol = 1e-9 * cfg.dx;
+      for (int k = 0; b.min[1] + (k + 1) * 0.5 * s <= b.max[1] + tol; ++k)
+        for (int i = 0;; ++i) {
+          const double x = b.min[0] + (k % 2 == 0 ? 0.5 + i : i) * s;
+          if (x > b.max[0] + tol) break;
+          add(Vec{{x, b.min[1] + (k + 1) * 0.5 * s}}, s);
+        }
+      continue;
+    }
     const int nx = static_cast<int>(std::floor((b.max[0] - b.min[0]) / cfg.dx + 1e-9));
     const int nz = static_cast<int>(std::floor((b.max[1] - b.min[1]) / cfg.dx + 1e-9));
     for (int iz = 0; iz < nz; ++iz)
-      for (int ix = 0; ix < nx; ++ix) {
-        const Vec x{{b.min[0] + (ix + 0.5) * cfg.dx, b.min[1] + (iz + 0.5) * cfg.dx}};
-        p.push(x, b.velocity, ph.rho0, mass, Kind::Fluid, static_cast<std::uint8_t>(b.phase_index));
-      }
+      for (int ix = 0; ix < nx; ++ix)
+        add(Vec{{b.min[0] + (ix + 0.5) * cfg.dx, b.min[1] + (iz + 0.5) * cfg.dx}}, cfg.dx);
   }
   for (std::size_t w = 0; w < cfg.walls.size(); ++w)
     add_wall(p, cfg.walls[w], cfg.walls[w].moving ? static_cast<std::uint16_t>(w + 1) : 0,
              cfg.phases[0].rho0, kDim, cfg);
   for (std::size_t i = 0; i < p.size(); ++i) p.id[i] = static_cast<std::uint32_t>(i);
-  if (cfg.hydrostatic_init) hydrostatic_densities(p, cfg, eos);
+  width.resize(p.size(), 0.0);
+  if (cfg.hydrostatic_init) hydrostatic_densities(p, cfg, eos, width);
   p.shrink_to_fit();
   return p;
 }

@@ -76,7 +76,8 @@ void Simulation::init(bool fresh) {
   wall_.still_depth = cfg_.still_depth > 0 ? cfg_.still_depth : zmax - zmin;
   wall_.c0 = c0_;
   wall_.eps_u_factor = cfg_.epsilon_u_factor;
-  wall_.refined = cfg_.refined_a;
+  wall_.sphysics2d = cfg_.repulsion == RepulsionForm::SPHysics2D;
+  wall_.g = cfg_.g();
   wall_.beta = cfg_.sound_coef / 10.0;
   sps_.dl = std::sqrt(2.0) * cfg_.dx / 2.0;
   // Pass 1 (velocity gradient, concentration) is needed for SPS and for any sediment phase.
@@ -313,9 +314,13 @@ double Simulation::step() {
     if (p.kind[i] == Kind::Fluid) p.vel[i] = p.vel0[i] + p.acc[i] * dt;
     keep_lagged(i);
   };
+  // numerics.xsph_stages = "predictor": SPHysics2D's full step moves the particles with their
+  // velocities alone (its XSPH enters the half step only)
+  const bool correction_in_corrector = cfg_.xsph_stages == XsphStages::Both;
   auto correct = [&](std::size_t i) __attribute__((always_inline)) {
     if (p.kind[i] == Kind::Fluid) {
-      p.pos[i] = p.pos0[i] + (p.vel0[i] + p.vel[i]) * (0.5 * dt) + p.correction(i) * dt;
+      p.pos[i] = p.pos0[i] + (p.vel0[i] + p.vel[i]) * (0.5 * dt);
+      if (correction_in_corrector) p.pos[i] += p.correction(i) * dt;
       neighbours_.wrap(p.pos[i]);
       const double eps = -p.drho[i] / p.rho[i] * dt;
       p.rho[i] = p.rho0[i] * (2.0 - eps) / (2.0 + eps);

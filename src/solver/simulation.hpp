@@ -82,6 +82,8 @@ struct PairInputs {
   // The SPS stress / rho the force pass reads, one array per component, for the pair loop's
   // lanes (which then load kLanes particles' values with one load each; sized only then).
   std::vector<double> sps_xx, sps_xz, sps_zz;
+  // numerics.tensile_correction: R_i = 0.01 P/rho^2 (P > 0) or 0.2 |P|/rho^2 (sized only then)
+  std::vector<double> tensile;
   void resize(std::size_t n) {
     inv_rho.resize(n);
     p_rho2.resize(n);

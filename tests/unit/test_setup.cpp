@@ -135,3 +135,38 @@ TEST(HydrostaticStart, DynamicBoundaryParticlesStartAtTheHydrostaticPressureOfTh
     EXPECT_GE(floor_particles, 30u);  // 3 layers under the 10 columns
   }
 }
+
+// [[fluid]] lattice = "staggered" (SPHysics2D's BCC start): rows s/2 apart, s = sqrt(2) dx,
+// alternately at min_x + s/2 + i s and min_x + i s up to max (inclusive). A particle's column is
+// s wide, both interleaved sub-columns, every particle of it weighing rho0 g dx^2/s: the pressure
+// is rho0 g (H - z) with one surface H a quarter pitch above the top row, in every column.
+TEST(HydrostaticStart, StaggeredLatticeHasItsRowsAndWeighsItsColumn) {
+  const double dx = 0.02 / std::sqrt(2.0), s = 0.02, g = 9.81;
+  Config cfg = tank("repulsive");
+  cfg.dx = dx;
+  cfg.blocks[0].min = Vec{{0.02, 0.0}};
+  cfg.blocks[0].max = Vec{{0.1, 0.08}};
+  cfg.blocks[0].lattice = Lattice::Staggered;
+  const std::vector<TaitEOS> eos{TaitEOS(1000.0, 20.0)};
+  const Particles p = create_particles(cfg, eos);
+  std::size_t n = 0;
+  double top = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.is_fluid(i)) top = std::max(top, p.pos[i][1]);
+  EXPECT_NEAR(top, 0.08, 1e-12);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!p.is_fluid(i)) continue;
+    ++n;
+    const double x = p.pos[i][0], z = p.pos[i][1];
+    const long row = std::lround(z / (0.5 * s)) - 1;  // 0, 1, ... from z = s/2
+    EXPECT_NEAR(z, (row + 1) * 0.5 * s, 1e-12);
+    const double offset = row % 2 == 0 ? 0.5 * s : 0.0;  // even rows at the cells' centres
+    EXPECT_NEAR(std::remainder(x - 0.02 - offset, s), 0.0, 1e-12) << x << ", " << z;
+    const double expected = 1000.0 * g * (top + 0.25 * s - z);
+    EXPECT_NEAR(eos[0].pressure(p.rho[i], 0.0), expected, 1e-9 * expected) << x << ", " << z;
+    EXPECT_EQ(p.mass[i], 1000.0 * dx * dx);  // the same particle density as the square lattice
+  }
+  // 8 rows: 4 of x = 0.03..0.09 (4 each) and 4 of x = 0.02..0.10 (5 each)
+  EXPECT_EQ(n, 36u);
+  EXPECT_GE(estimate_particles(cfg), n - 12);  // the estimate (a memory guard) is of that order
+}
