@@ -27,12 +27,11 @@ SRC = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 import bingham  # noqa: E402
 import hydrostatic  # noqa: E402
-import sedsph_io  # noqa: E402
+import wall_checks  # noqa: E402
 
 import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
 
 PY = "/usr/bin/python3"
 CASES = os.path.join(SRC, "cases")
@@ -189,28 +188,7 @@ def granular_collapse_fine(r):
     return collapse_table(r, [("dx = 0.001 m", r.run("collapse_dx001", "granular_collapse.toml", COLLAPSE_DX001))])
 
 
-SPH_DATA = os.path.join(SRC, "..", "shared", "data", "sphysics2d_case1_front.csv")
 BENCH_CASES = os.path.join(SRC, "bench", "cases")
-
-
-def front_errors(run):
-    """Largest relative difference of the front (largest x of a fluid particle) from SPHysics2D's,
-    to 0.20 s and over every time of the file; and the curves for the figure."""
-    rows = [line for line in open(SPH_DATA) if not line.startswith("#")][1:]
-    ref = np.array([[float(x) for x in line.split(",")[:2]] for line in rows])
-    early, every, curve = 0.0, 0.0, []
-    for t, path in sedsph_io.frame_list(run)[1:]:
-        k = int(np.argmin(np.abs(ref[:, 0] - t)))
-        if abs(ref[k, 0] - t) > 0.005:
-            continue
-        fr = sedsph_io.read_frame(path)
-        front = fr["points"][fr["phase"].ravel() >= 0, 0].max()
-        err = abs(front / ref[k, 1] - 1)
-        curve.append((t, front))
-        every = max(every, err)
-        if t <= 0.2 + 1e-9:
-            early = max(early, err)
-    return early, every, np.array(curve), ref
 
 
 def sphysics2d_case1(r):
@@ -229,10 +207,11 @@ def sphysics2d_case1(r):
     for n, (label, extra) in enumerate(steps):
         sets = ["run.end_time=0.68"] if extra is None else sets + extra
         run = r.run(f"case1_{n}", os.path.join(BENCH_CASES, "dambreak_sphysics_case1.toml"), sets)
-        early, every, curve, ref = front_errors(run)
+        early, every, curve = wall_checks.front_errors(run)
         rows.append([label, f"{100 * early:.2f} %", f"{100 * every:.2f} %"])
-        last = (early, every, curve, ref)
-    early, every, curve, ref = last
+        last = (early, every, curve)
+    early, every, curve = last
+    ref = wall_checks.reference_front()
     fig, ax = plt.subplots(figsize=(6, 4))
     ax.plot(ref[:, 0], ref[:, 1], "ko", ms=3, label="SPHysics2D's run of its Case1")
     ax.plot(curve[:, 0], curve[:, 1], "-", label="sedsph, bench/cases/dambreak_sphysics_case1.toml")
@@ -248,17 +227,7 @@ def resting_column(r):
     rows, worst_case = [], None
     for form in ("sphysics2d", "guide"):
         run = r.run(f"resting_{form}", "resting_column.toml", [f'boundary.repulsion="{form}"'])
-        frames = sedsph_io.frame_list(run)
-        f0 = sedsph_io.read_frame(frames[0][1])
-        fluid0 = f0["phase"].ravel() >= 0
-        z0 = f0["points"][:, 1]
-        zmin = z0[fluid0].min()
-        bottom = f0["id"].ravel()[fluid0 & (z0 < zmin + 1e-9)]
-        worst, mean = 0.0, 0.0
-        for _, path in frames:
-            fr = sedsph_io.read_frame(path)
-            dz = np.abs(fr["points"][np.isin(fr["id"].ravel(), bottom), 1] - zmin) / 0.01
-            worst, mean = max(worst, dz.max()), max(mean, dz.mean())
+        worst, mean, _ = wall_checks.bottom_row_movement(run, 0.01)
         rows.append([f'`repulsion = "{form}"`' + (" (the case)" if form == "sphysics2d" else ""),
                      f"{worst:.3f} dx", f"{mean:.3f} dx", "≤ 0.25 dx"])
         if worst_case is None:

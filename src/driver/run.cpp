@@ -51,6 +51,16 @@ void hold_for_second_signal_if_testing() {
   while (true) ::pause();  // the second signal's handler exits the process
 }
 
+// Test hook (SEDSPH_TEST_INTERRUPT_AT_STEP=N): the run behaves as if SIGTERM arrived during step
+// N, so that a test interrupts it at a chosen step (the restart's bitwise CTest).
+long interrupt_step_for_testing() {
+  static const long step = [] {
+    const char* s = std::getenv("SEDSPH_TEST_INTERRUPT_AT_STEP");
+    return s ? std::atol(s) : -1L;
+  }();
+  return step;
+}
+
 class SignalGuard {
  public:
   SignalGuard() {
@@ -135,6 +145,7 @@ class RunOutput {
       if (!had) break;
     }
     fs::remove(dir_ + "/frames/blowup.vtu", ec);
+    fs::remove(dir_ + "/frames/interrupted.vtu", ec);
     write_file_atomic(dir_ + "/frames.pvd", pvd_document(frames_));
     flush_series();
   }
@@ -169,6 +180,12 @@ class RunOutput {
   // The state of a failed run, for inspection; not part of the frame list.
   void blowup_frame(const Simulation& sim) {
     write_vtu(dir_ + "/frames/blowup.vtu", sim.particles(), sim.time());
+  }
+  // The state at an interruption, outside the frame list so that the restarted run numbers its
+  // frames as the uninterrupted one (the restart deletes it).
+  void interrupt_frame(const Simulation& sim) {
+    write_vtu(dir_ + "/frames/interrupted.vtu", sim.particles(), sim.time());
+    flush_series();
   }
 
   // The file rewritten atomically with the rows since the last flush appended: the rows already
@@ -431,9 +448,15 @@ int run_case(const Config& cfg, const RunOptions& opt) {
     std::unique_ptr<Simulation> simp;
     RunState rs;
     if (restart) {
-      rs = ckpt.state;
-      SolverResume r{
-          rs.time, rs.dt, rs.step, rs.escaped, rs.initial_fluid, static_cast<DtLimit>(rs.dt_limit)};
+      rs = std::move(ckpt.state);
+      SolverResume r{rs.time,
+                     rs.dt,
+                     rs.step,
+                     rs.escaped,
+                     rs.initial_fluid,
+                     static_cast<DtLimit>(rs.dt_limit),
+                     std::move(rs.list_built_at)};
+      rs.list_built_at = {};
       simp = std::make_unique<Simulation>(cfg, std::move(ckpt.particles), r);
       out->resume(rs);
     } else {
@@ -470,7 +493,7 @@ int run_case(const Config& cfg, const RunOptions& opt) {
       out->frame(sim);
     }
     auto save_checkpoint = [&] {
-      sim.prepare_checkpoint();  // a restart starts from a fresh list: so does the run from here
+      rs.list_built_at = sim.list_built_at();  // (the restart rebuilds the list as it is now)
       rs.time = sim.time();
       rs.dt = sim.dt();
       rs.step = sim.step_count();
@@ -479,6 +502,7 @@ int run_case(const Config& cfg, const RunOptions& opt) {
       rs.dt_limit = static_cast<std::uint32_t>(sim.dt_limit());
       rs.wall_seconds = wall();
       const std::string f = out->checkpoint(sim, rs);
+      rs.list_built_at = {};
       out->log("checkpoint " + f + " at t = " + std::to_string(sim.time()) + " s");
     };
     double last_progress = 0;
@@ -519,10 +543,13 @@ int run_case(const Config& cfg, const RunOptions& opt) {
         out->series_row(sim, wall());
         while (rs.next_row <= sim.time() + eps_t) rs.next_row += cfg.series_interval;
       }
+      if (sim.step_count() == interrupt_step_for_testing()) g_signal = SIGTERM;
       const bool interrupted = g_signal.load() != 0;
       if (interrupted) hold_for_second_signal_if_testing();
-      if (sim.time() >= rs.next_frame - eps_t || sim.time() >= cfg.end_time - eps_t || at_rest ||
-          interrupted) {
+      const bool scheduled =
+          sim.time() >= rs.next_frame - eps_t || sim.time() >= cfg.end_time - eps_t || at_rest;
+      if (interrupted && !scheduled) out->interrupt_frame(sim);
+      if (scheduled) {
         out->frame(sim);
         std::ostringstream os;
         os << "t = " << sim.time() << " s, step " << sim.step_count() << ", dt = " << sim.dt()
@@ -571,9 +598,9 @@ int run_case(const Config& cfg, const RunOptions& opt) {
        << std::setprecision(1) << run_wall << " s wall, " << std::setprecision(0) << ns
        << " ns per particle per step";
     if (restart)
-      os << " (this run, from t = " << std::defaultfloat << first_time << " s; in all "
-         << sim.step_count() << " steps, " << std::fixed << std::setprecision(1) << wall()
-         << " s wall)";
+      os << " (this run, from t = " << std::defaultfloat << std::setprecision(6) << first_time
+         << " s; in all " << sim.step_count() << " steps, " << std::fixed << std::setprecision(1)
+         << wall() << " s wall)";
     out->log(os.str());
     out->log(performance_report(sim, steps, first_step, run_wall, dir));
     out->flush_series();

@@ -144,6 +144,9 @@ void write_checkpoint_to(Sink& out, const Particles& particles, const RunState& 
                                (particles.lagged_rheology ? kLaggedRheology : 0) |
                                (particles.viscous_guess ? kViscousGuess : 0));
   for_each_state_field(particles, [&](const auto& v) { w.vec(v); });
+  const bool list = !s.list_built_at.empty() && s.list_built_at.size() == particles.size();
+  w.template pod<std::uint8_t>(list ? 1 : 0);
+  if (list) w.vec(s.list_built_at);
   w.finish();
 }
 }  // namespace
@@ -172,8 +175,8 @@ Checkpoint parse_checkpoint(const std::string& b, const std::string& path) {
   Reader r(b, body, path);
   for (std::size_t i = 0; i < sizeof kMagic; ++i) (void)r.pod<char>();
   const auto version = r.pod<std::uint32_t>();
-  if (version != kCheckpointVersion && version != 3)
-    r.fail("format version " + std::to_string(version) + ", this build reads versions 3 and " +
+  if (version < 3 || version > kCheckpointVersion)
+    r.fail("format version " + std::to_string(version) + ", this build reads versions 3 to " +
            std::to_string(kCheckpointVersion));
   if (r.pod<std::uint32_t>() != kDim) r.fail("written by a build with another dimension");
   Checkpoint c;
@@ -210,6 +213,11 @@ Checkpoint parse_checkpoint(const std::string& b, const std::string& path) {
   c.particles.viscous_guess = (optional & kViscousGuess) != 0;
   c.particles.wall_geometry = version == 3 || (optional & kWallGeometry) != 0;
   for_each_state_field(c.particles, [&](auto& v) { r.vec(v, n); });
+  if (version >= 5) {
+    const auto has_list = r.pod<std::uint8_t>();
+    if (has_list > 1) r.fail("bad list flag");
+    if (has_list) r.vec(s.list_built_at, n);
+  }
   if (!r.done()) r.fail("trailing bytes");
   // Derived fields are recomputed by the solver; give them their size.
   c.particles.resize(n);

@@ -17,8 +17,9 @@ namespace sedsph {
 
 // 2: the lagged SPS stress is a state field; 3: it and the background pressure saved only by
 // the cases that use them (flags); 4: the wall geometry too (format 3 is still read: its files
-// always hold the wall geometry)
-inline constexpr std::uint32_t kCheckpointVersion = 4;
+// always hold the wall geometry); 5: the positions at the neighbour list's last build (formats
+// 3 and 4 are still read: their restarts build the list afresh)
+inline constexpr std::uint32_t kCheckpointVersion = 5;
 
 // Everything besides the particles that a run needs to continue exactly.
 struct RunState {
@@ -32,6 +33,9 @@ struct RunState {
   std::uint64_t series_rows = 0;   // data rows of series.csv written up to this state
   std::vector<PvdEntry> frames;    // frames written up to this state
   std::string config_fingerprint;  // resolved configuration, run-schedule keys normalised
+  // solver: the positions at the neighbour list's last build, in the particles' order (empty in
+  // formats 3 and 4)
+  std::vector<Vec> list_built_at;
 };
 
 struct Checkpoint {

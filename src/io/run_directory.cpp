@@ -27,7 +27,7 @@ struct OutputFolder {
   std::regex files;
 };
 const OutputFolder kFolders[] = {
-    {"frames", std::regex(R"((frame_[0-9]{5,}|blowup)\.vtu(\.tmp\.[0-9]+)?)")},
+    {"frames", std::regex(R"((frame_[0-9]{5,}|blowup|interrupted)\.vtu(\.tmp\.[0-9]+)?)")},
     {"profiles", std::regex(R"(frame_[0-9]{5,}\.csv(\.tmp\.[0-9]+)?)")},
     {"checkpoints", std::regex(R"(ckpt_[0-9]{10,}\.bin(\.tmp\.[0-9]+)?)")},
 };

@@ -48,7 +48,8 @@ Simulation::Simulation(const Config& cfg, Particles saved, const SolverResume& r
       steps_(r.step),
       limit_(r.limit),
       escaped_(r.escaped),
-      initial_fluid_(r.initial_fluid) {
+      initial_fluid_(r.initial_fluid),
+      resume_list_(r.list_built_at) {
   c0_ = resolve_sound_speed(cfg_);
   for (const auto& ph : cfg_.phases) eos_.emplace_back(ph.rho0, c0_);
   for (std::size_t i = 0; i < p_.size(); ++i)
@@ -105,8 +106,11 @@ void Simulation::init(bool fresh) {
   p_.keep_wall_geometry(cfg_.boundary != BoundaryMethod::Dynamic || cfg_.shifting > 0);
   if (fresh)
     for (std::size_t i = 0; i < p_.size(); ++i) initial_fluid_ += p_.is_fluid(i);
-  // (no update: the escapes removed, and the list built from scratch)
+  // (no update: the escapes removed, and the list built from scratch, or as a restart's
+  // checkpoint saved it)
   neighbours_stale_ = true;
+  if (!fresh && resume_list_.size() == p_.size()) rebuild_neighbours_at(resume_list_);
+  resume_list_ = {};
   update_and_check([](std::size_t) {}, false);
   compute_rates(time_);
   if (fresh && lagged_rheology_) {
@@ -142,6 +146,7 @@ void Simulation::rebuild_neighbours() {
   neighbours_.set_tile_cells(lanes_force_ ? NeighbourList::kTileCells : 0);
   neighbours_.sort_and_build(p_.pos, sort, !serial_, &wall_flag_,
                              lanes_only ? &wall_flag_ : nullptr);
+  list_built_at_ = p_.pos;
   neighbours_stale_ = false;
   ++timings_.list_builds;
   if (cfg_.viscous_update == ViscousUpdate::Implicit && !need_gradient_) size_rows_from_list();
@@ -179,9 +184,18 @@ void Simulation::size_rows() {
   csr_.geo.resize(csr_.offset[n]);
 }
 
-void Simulation::prepare_checkpoint() {
-  rebuild_neighbours();
-  compute_rates(time_);
+// The list as a restart needs it: from the positions of its last build, in the particles'
+// order of that build (saved so), without a new cell sort.
+void Simulation::rebuild_neighbours_at(const std::vector<Vec>& built_at) {
+  wall_flag_.resize(p_.size());
+  for (std::size_t i = 0; i < p_.size(); ++i) wall_flag_[i] = p_.kind[i] == Kind::Boundary;
+  const bool lanes_only = lanes_ && lanes_force_ && !need_gradient_;
+  neighbours_.set_ordered_cells(lanes_force_);
+  neighbours_.set_tile_cells(lanes_force_ ? NeighbourList::kTileCells : 0);
+  neighbours_.build(built_at, !serial_, &wall_flag_, lanes_only ? &wall_flag_ : nullptr);
+  list_built_at_ = built_at;
+  neighbours_stale_ = false;
+  if (cfg_.viscous_update == ViscousUpdate::Implicit && !need_gradient_) size_rows_from_list();
 }
 
 double Simulation::next_dt(const TimeStepBounds& b, DtLimit& limit) const {

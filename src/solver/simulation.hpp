@@ -40,6 +40,9 @@ struct SolverResume {
   long step = 0;
   std::size_t escaped = 0, initial_fluid = 0;
   DtLimit limit = DtLimit::Courant;
+  // The positions at the neighbour list's last build (empty: build afresh): the list is rebuilt
+  // from them exactly as it was, so the run continues bit for bit from any step.
+  std::vector<Vec> list_built_at;
 };
 
 // Where the time of the steps goes (for the benchmarks and the run log).
@@ -152,9 +155,11 @@ class Simulation {
   // Sort particles by cell and rebuild the neighbour list now (the steps rebuild it only when it
   // is no longer valid for the positions).
   void rebuild_neighbours();
+  void rebuild_neighbours_at(const std::vector<Vec>& built_at);
   // Rebuild the neighbour list and evaluate the rates again: what a run does before it writes a
   // checkpoint, so that a restart (which starts from a fresh list) continues bit for bit.
-  void prepare_checkpoint();
+  // The positions at the neighbour list's last build (what a checkpoint needs to rebuild it).
+  const std::vector<Vec>& list_built_at() const { return list_built_at_; }
 
   // Per-evaluation time-step bounds (MODEL.md §9), from the last compute_rates().
   TimeStepBounds bounds() const { return bounds_; }
@@ -197,6 +202,8 @@ class Simulation {
   long steps_ = 0;
   DtLimit limit_ = DtLimit::Courant;
   std::size_t escaped_ = 0, initial_fluid_ = 0;
+  std::vector<Vec> resume_list_;    // a restart's saved list positions, until init() uses them
+  std::vector<Vec> list_built_at_;  // the positions at the list's last build (checkpoints)
   bool serial_ = false;
   mutable BalancedLoop loop_;  // the per-particle loops' sharing (validate_state() is const)
   bool lanes_ = true;

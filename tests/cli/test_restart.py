@@ -2,11 +2,14 @@
 """Checkpoint/restart and signals, on real runs of the granular collapse (HBP sediment and a moving
 gate, so that every kind of state is exercised). Usage: test_restart.py SEDSPH SRC_DIR
 
-- a run 0 -> T and a run 0 -> T/2 restarted to T give the same frames: byte for byte on one
-  thread, within 1e-12 relative on two; the series and the frame list continue without gaps or
-  duplicates;
-- SIGTERM makes a run write a checkpoint and its current frame and exit 5; the run restarts;
-  a second signal exits at once (128 + signal number);
+- a run 0 -> T and a run 0 -> T/2 restarted to T give the same frames, byte for byte, on one
+  thread and on two; the series and the frame list continue without gaps or duplicates;
+- a run interrupted at a step that is no checkpoint's (SEDSPH_TEST_INTERRUPT_AT_STEP) and
+  restarted gives the uninterrupted run's frames and series byte for byte: the Koshizuka-Oka
+  dam break, the granular collapse and Spinewine at dx = 0.02 m on one thread, the first and the
+  last on two as well (the checkpoint keeps the neighbour list's build positions);
+- SIGTERM makes a run write a checkpoint and frames/interrupted.vtu and exit 5; the run
+  restarts; a second signal exits at once (128 + signal number);
 - a corrupt newest checkpoint is skipped for the older one; a case that changed is refused;
 - a write that fails mid-run (file-size limit) stops the run with exit 4 naming the file."""
 import json
@@ -133,11 +136,39 @@ with tempfile.TemporaryDirectory() as tmp:
     run("--out", part2, end=HALF, threads=2)
     c, o = run("--restart", part2, end=T, threads=2)
     same_series_and_frames(full2, part2, "2 threads")
-    a, b = meshio.read(os.path.join(full2, frames(full2)[-1][1])), meshio.read(os.path.join(part2, frames(part2)[-1][1]))
-    rel = max(np.max(np.abs(a.points - b.points)) / np.max(np.abs(a.points)),
-              max(np.max(np.abs(a.point_data[k] - b.point_data[k])) / max(np.max(np.abs(a.point_data[k])), 1e-300)
-                  for k in ("velocity", "density", "pressure")))
-    check("2 threads: restarted state within 1e-12 relative", rel <= 1e-12, f"{rel:.3e}")
+    check("2 threads: restarted frames bit for bit equal",
+          all(open(os.path.join(full2, f), "rb").read() == open(os.path.join(part2, f), "rb").read()
+              for _, f in frames(full2)))
+
+    # Interrupted at a step that is no checkpoint's, then restarted: bit for bit the straight run.
+    sw = ["--set", "numerics.dx=0.02", "--set", "fluid.0.min=[0.01,0.01]", "--set", "fluid.0.max=[5.99,0.11]",
+          "--set", "fluid.1.min=[0.01,0.11]", "--set", "fluid.1.max=[3.01,0.46]", "--set", "run.end_time=0.1",
+          "--set", "run.output_interval=0.02", "--set", "run.checkpoint_interval=0.04"]
+    ko_sets = ["--set", "run.end_time=0.06", "--set", "run.output_interval=0.01", "--set", "run.checkpoint_interval=0.02"]
+    gc = [a for a in COARSE if a != "-q"] + ["--set", "run.end_time=0.12"]
+    for label, case, sets, step, threads in (
+            ("Koshizuka-Oka", "dambreak_koshizuka.toml", ko_sets, 333, 1),
+            ("granular collapse", "granular_collapse.toml", gc, 1777, 1),
+            ("Spinewine dx = 0.02", "spinewine_dambreak.toml", sw, 77, 1),
+            ("Koshizuka-Oka, 2 threads", "dambreak_koshizuka.toml", ko_sets, 333, 2),
+            ("Spinewine dx = 0.02, 2 threads", "spinewine_dambreak.toml", sw, 77, 2)):
+        straight, cut = os.path.join(tmp, "s_" + str(step) + str(threads)), os.path.join(tmp, "i_" + str(step) + str(threads))
+        cmd = [SEDSPH, "run", os.path.join(SRC, "cases", case), *sets, "-q", "--threads", str(threads)]
+        a = subprocess.run(cmd + ["--out", straight], capture_output=True, text=True, timeout=600)
+        b = subprocess.run(cmd + ["--out", cut], capture_output=True, text=True, timeout=600,
+                           env={**os.environ, "SEDSPH_TEST_INTERRUPT_AT_STEP": str(step)})
+        ck = sorted(os.listdir(os.path.join(cut, "checkpoints"))) if b.returncode == 5 else []
+        check(f"{label}: interrupted at step {step}, not a checkpoint step of the straight run",
+              a.returncode == 0 and b.returncode == 5 and f"ckpt_{step:010d}.bin" in ck and
+              not os.path.exists(os.path.join(straight, "checkpoints", f"ckpt_{step:010d}.bin")) and
+              os.path.exists(os.path.join(cut, "frames", "interrupted.vtu")), a.stderr + b.stderr)
+        c = subprocess.run(cmd + ["--restart", cut], capture_output=True, text=True, timeout=600)
+        check(f"{label}: restart exits 0", c.returncode == 0, c.stderr)
+        same_series_and_frames(straight, cut, label)
+        check(f"{label}: frames bit for bit the straight run's",
+              not os.path.exists(os.path.join(cut, "frames", "interrupted.vtu")) and
+              all(open(os.path.join(straight, f), "rb").read() == open(os.path.join(cut, f), "rb").read()
+                  for _, f in frames(straight)))
 
     # A changed case is refused; a corrupt newest checkpoint is skipped for the older one.
     c, o = subprocess.run([SEDSPH, "run", CASE, *COARSE, "--set", "numerics.dx=0.005", "--restart", part],
@@ -165,11 +196,11 @@ with tempfile.TemporaryDirectory() as tmp:
         time.sleep(0.01)
     proc.send_signal(signal.SIGTERM)
     out, _ = proc.communicate(timeout=60)
-    n_frames = len(frames(sig))
     check("SIGTERM: exit 5 with a checkpoint", proc.returncode == 5 and "interrupted by SIGTERM" in out and
           bool(os.listdir(os.path.join(sig, "checkpoints"))), f"code {proc.returncode}: {out}")
-    t_sig = frames(sig)[-1][0]
-    check("SIGTERM: the current frame is written", n_frames >= 2 and t_sig < 0.3, str(frames(sig)))
+    check("SIGTERM: the current state is written to frames/interrupted.vtu, outside the frame list",
+          os.path.exists(os.path.join(sig, "frames", "interrupted.vtu")) and
+          all("interrupted" not in f for _, f in frames(sig)), str(frames(sig)))
     c, o = run("--restart", sig, end=0.3)
     f = frames(sig)
     names = [x[1] for x in f]

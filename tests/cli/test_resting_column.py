@@ -9,32 +9,12 @@ import subprocess
 import sys
 import tempfile
 
-import numpy as np
-
 SEDSPH, SRC = sys.argv[1], sys.argv[2]
 sys.path.insert(0, os.path.join(SRC, "tools"))
-import sedsph_io  # noqa: E402
+import wall_checks  # noqa: E402
 from checks import check, finish  # noqa: E402
 
 DX = 0.01
-
-
-def bottom_row_lift(run):
-    """Largest |z - z0| of the start's bottom row over every frame, in dx; lowest fluid z."""
-    frames = sedsph_io.frame_list(run)
-    f0 = sedsph_io.read_frame(frames[0][1])
-    fluid0 = f0["phase"].ravel() >= 0
-    z0 = f0["points"][:, 1]
-    zmin = z0[fluid0].min()
-    bottom = f0["id"].ravel()[fluid0 & (z0 < zmin + 1e-9)]
-    worst, lowest = 0.0, np.inf
-    for _, path in frames:
-        fr = sedsph_io.read_frame(path)
-        fluid = fr["phase"].ravel() >= 0
-        sel = np.isin(fr["id"].ravel(), bottom)
-        worst = max(worst, np.abs(fr["points"][sel, 1] - zmin).max() / DX)
-        lowest = min(lowest, fr["points"][fluid, 1].min())
-    return worst, lowest, len(bottom)
 
 
 with tempfile.TemporaryDirectory() as tmp:
@@ -46,11 +26,11 @@ with tempfile.TemporaryDirectory() as tmp:
                            capture_output=True, text=True, timeout=600)
         check(f"{form}: the case runs", p.returncode == 0, p.stderr)
         if p.returncode == 0:
-            lifts[form] = bottom_row_lift(out)
-            print(f"{form}: bottom row ({lifts[form][2]} particles) moved at most {lifts[form][0]:.3f} dx; "
-                  f"lowest fluid z {lifts[form][1]:.4f} m")
+            lifts[form] = wall_checks.bottom_row_movement(out, DX)
+            print(f"{form}: bottom row moved at most {lifts[form][0]:.3f} dx (mean {lifts[form][1]:.3f} dx); "
+                  f"lowest fluid z {lifts[form][2]:.4f} m")
     if "sphysics2d" in lifts:
-        worst, lowest, n = lifts["sphysics2d"]
+        worst, _, lowest = lifts["sphysics2d"]
         check(f"sphysics2d walls keep the bottom row within 0.25 dx ({worst:.3f} dx)", worst <= 0.25)
         check("no fluid particle below the floor's boundary particles", lowest > 0.0, f"{lowest}")
 

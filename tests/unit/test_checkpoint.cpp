@@ -66,6 +66,23 @@ TEST(Checkpoint, RoundTripIsExact) {
   EXPECT_EQ(checkpoint_bytes(c.particles, c.state), b);  // and back to the same bytes
 }
 
+// The positions at the list's last build (format 5) come back exactly, one per particle.
+TEST(Checkpoint, ListPositionsRoundTrip) {
+  const Particles p = sample(20);
+  RunState s = state();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    s.list_built_at.push_back(Vec{{0.1 * i + 1e-17, -0.3 * i}});
+  const std::string b = checkpoint_bytes(p, s);
+  const Checkpoint c = parse_checkpoint(b, "mem");
+  ASSERT_EQ(c.state.list_built_at.size(), p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    EXPECT_EQ(c.state.list_built_at[i][0], s.list_built_at[i][0]);
+    EXPECT_EQ(c.state.list_built_at[i][1], s.list_built_at[i][1]);
+  }
+  EXPECT_EQ(checkpoint_bytes(c.particles, c.state), b);
+  EXPECT_TRUE(parse_checkpoint(checkpoint_bytes(p, state()), "mem").state.list_built_at.empty());
+}
+
 // The optional state fields (the lagged SPS stress and rheology, the background pressure, the wall
 // geometry) are saved with the cases that keep them, and left out (their memory freed) by the
 // others: both round trips restore the flags and the fields.
@@ -136,16 +153,19 @@ TEST(Checkpoint, ReadsFormat3WithItsWallGeometry) {
   p.keep_lagged_rheology(false);
   p.keep_viscous_guess(false);
   std::string b = checkpoint_bytes(p, state());
-  // the format-3 bytes: the version field 3, the flag byte without the geometry bit (the flag
-  // byte sits after the header and run state, which a file without particles shows: it ends with
-  // the flags, one (length) u64 per field, and the checksum)
+  // the format-3 bytes: the version field 3, the flag byte without the geometry bit, no list
+  // flag (format 5's last byte before the checksum) (the flag byte sits after the header and run
+  // state, which a file without particles shows: it ends with the flags, one (length) u64 per
+  // field, the list flag and the checksum)
   Particles none;
   none.keep_lagged_sps(false);
   none.keep_lagged_rheology(false);
   none.keep_viscous_guess(false);
   const std::size_t fields = 17;  // the state fields of p (lagged fields left out)
-  const std::size_t flag_at = checkpoint_bytes(none, state()).size() - 8 - fields * 8 - 1;
+  const std::size_t flag_at = checkpoint_bytes(none, state()).size() - 8 - 1 - fields * 8 - 1;
   ASSERT_EQ(static_cast<std::uint8_t>(b[flag_at]), 2u | 4u);  // background and wall geometry
+  ASSERT_EQ(b[b.size() - 9], 0);                              // no list positions in this state
+  b.erase(b.size() - 9, 1);
   const std::uint32_t v3 = 3;
   std::memcpy(b.data() + 8, &v3, sizeof v3);
   b[flag_at] = 2;
