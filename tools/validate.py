@@ -220,7 +220,7 @@ def sphysics2d_case1(r):
     plt.close(fig)
     return {"columns": ["walls and scheme", "largest front difference to 0.20 s", "to 0.68 s"], "rows": rows,
             "measured": f"{100 * every:.2f} % (largest to 0.68 s; {100 * early:.2f} % to 0.20 s)",
-            "met": every <= 0.01, "met_text": "no (1 %); within SPHysics2D's own precision spread"}
+            "met": every <= 0.01, "met_text": "no: met to 0.20 s, not later (round-off)"}
 
 
 def resting_column(r):

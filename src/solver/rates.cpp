@@ -810,8 +810,10 @@ struct ForcePass {
         const Vec t{{n[1], -n[0]}};
         const double psi = dot(rij, n), xi = dot(rij, t);
         const double uperp = dot(uij, n);
-        a.a += n * wall.magnitude(psi, xi, uperp, in.sound[i], p.pos[i][1], p.spacing[j],
-                                  p.pos[j][1], dot(p.vel[j], p.vel[j]));
+        a.a += n * (wall.sphysics2d
+                        ? wall.magnitude(psi, xi, uperp, in.sound[i], p.pos[i][1], p.spacing[j],
+                                         p.pos[j][1], dot(p.vel[j], p.vel[j]))
+                        : wall.magnitude(psi, xi, uperp, in.sound[i], p.pos[i][1], p.spacing[j]));
         if (cfg.wall_viscosity > 0)  // SPHysics2D's wall viscosity, from the same wall particles
           a.a += uij * pair::wall_viscosity_factor(p.mass[i] * in.inv_rho[i], cfg.wall_viscosity,
                                                    r2, F, inv_r2e);
