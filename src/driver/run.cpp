@@ -210,13 +210,14 @@ class RunOutput {
   }
 
   // A checkpoint named by its step; the two newest are kept.
-  std::string checkpoint(const Simulation& sim, RunState s) {
+  std::string checkpoint(const Simulation& sim, RunState& s) {
     s.series_rows = nrows_;
     s.frames = frames_;
     std::ostringstream name;
     name << dir_ << "/checkpoints/ckpt_" << std::setw(10) << std::setfill('0') << sim.step_count()
          << ".bin";
-    write_checkpoint(name.str(), sim.particles(), s);
+    write_checkpoint(name.str(), sim.particles(), s,
+                     &sim.list_built_at());  // (the restart rebuilds the list as it is now)
     auto all = list_checkpoints(dir_);
     std::error_code ec;
     for (std::size_t k = 2; k < all.size(); ++k) fs::remove(all[k], ec);
@@ -493,7 +494,6 @@ int run_case(const Config& cfg, const RunOptions& opt) {
       out->frame(sim);
     }
     auto save_checkpoint = [&] {
-      rs.list_built_at = sim.list_built_at();  // (the restart rebuilds the list as it is now)
       rs.time = sim.time();
       rs.dt = sim.dt();
       rs.step = sim.step_count();
@@ -502,7 +502,6 @@ int run_case(const Config& cfg, const RunOptions& opt) {
       rs.dt_limit = static_cast<std::uint32_t>(sim.dt_limit());
       rs.wall_seconds = wall();
       const std::string f = out->checkpoint(sim, rs);
-      rs.list_built_at = {};
       out->log("checkpoint " + f + " at t = " + std::to_string(sim.time()) + " s");
     };
     double last_progress = 0;

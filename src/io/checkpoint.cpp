@@ -114,7 +114,9 @@ constexpr std::uint8_t kLaggedSps = 1, kBackground = 2, kWallGeometry = 4, kLagg
                        kViscousGuess = 16;
 
 template <class Sink>
-void write_checkpoint_to(Sink& out, const Particles& particles, const RunState& s) {
+void write_checkpoint_to(Sink& out, const Particles& particles, const RunState& s,
+                         const std::vector<Vec>* list_built_at) {
+  const std::vector<Vec>& built = list_built_at ? *list_built_at : s.list_built_at;
   Writer<Sink> w(out);
   w.raw(kMagic, sizeof kMagic);
   w.template pod<std::uint32_t>(kCheckpointVersion);
@@ -144,23 +146,25 @@ void write_checkpoint_to(Sink& out, const Particles& particles, const RunState& 
                                (particles.lagged_rheology ? kLaggedRheology : 0) |
                                (particles.viscous_guess ? kViscousGuess : 0));
   for_each_state_field(particles, [&](const auto& v) { w.vec(v); });
-  const bool list = !s.list_built_at.empty() && s.list_built_at.size() == particles.size();
+  const bool list = !built.empty() && built.size() == particles.size();
   w.template pod<std::uint8_t>(list ? 1 : 0);
-  if (list) w.vec(s.list_built_at);
+  if (list) w.vec(built);
   w.finish();
 }
 }  // namespace
 
-std::string checkpoint_bytes(const Particles& particles, const RunState& s) {
+std::string checkpoint_bytes(const Particles& particles, const RunState& s,
+                             const std::vector<Vec>* list_built_at) {
   std::string b;
   StringSink sink{b};
-  write_checkpoint_to(sink, particles, s);
+  write_checkpoint_to(sink, particles, s, list_built_at);
   return b;
 }
 
-void write_checkpoint(const std::string& path, const Particles& particles, const RunState& s) {
+void write_checkpoint(const std::string& path, const Particles& particles, const RunState& s,
+                      const std::vector<Vec>* list_built_at) {
   AtomicFile f(path);
-  write_checkpoint_to(f, particles, s);
+  write_checkpoint_to(f, particles, s, list_built_at);
   f.commit();
 }
 

@@ -48,9 +48,13 @@ struct CheckpointError : IoError {
   using IoError::IoError;
 };
 
-std::string checkpoint_bytes(const Particles& p, const RunState& s);
+// list_built_at: the neighbour list's build positions to save (s.list_built_at if null), passed
+// apart so that a run does not copy them into its RunState.
+std::string checkpoint_bytes(const Particles& p, const RunState& s,
+                             const std::vector<Vec>* list_built_at = nullptr);
 // The same bytes streamed to path, atomically (io/atomic_file.hpp): no copy of the state in memory.
-void write_checkpoint(const std::string& path, const Particles& p, const RunState& s);
+void write_checkpoint(const std::string& path, const Particles& p, const RunState& s,
+                      const std::vector<Vec>* list_built_at = nullptr);
 Checkpoint parse_checkpoint(const std::string& bytes, const std::string& path_for_errors);
 Checkpoint read_checkpoint(const std::string& path);
 
