@@ -47,7 +47,7 @@ class BalancedLoop {
       return;
     }
     // blocks of at most kBlock particles, as many for each thread and of equal sizes (blocks of
-    // 2048 and a partial last one gave one thread 6,144 of 10,471 particles, the other 4,327)
+    // 2048 and a partial last one gave one thread 6,144 of a 10,471-particle case, the other 4,327)
     const std::size_t t = static_cast<std::size_t>(threads);
     const std::size_t blocks = t * ((n + t * kBlock - 1) / (t * kBlock));
     start_.resize(blocks + 1);

@@ -245,7 +245,7 @@ double Simulation::next_dt(const TimeStepBounds& b, DtLimit& limit) const {
 // update(i) for every particle, and in the same pass the checks of the state it leaves: the
 // escapes (removed after the pass), with check_state the state check, and whether the
 // neighbour list still holds; then the list rebuilt if need be. One parallel region instead of
-// one per update and check: on the SPHysics2D case (10,471 particles) a region's fork and join
+// one per update and check: on a case of 10,000 particles a region's fork and join
 // weigh as much as its loop (docs/DECISIONS.md, "fewer parallel regions").
 template <class Update>
 void Simulation::update_and_check(Update&& update, bool check_state) {
