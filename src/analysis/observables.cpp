@@ -89,25 +89,65 @@ double front_position(const Simulation& sim, const ParticleFilter& f) {
   return xf + 0.5 * sim.config().dx;
 }
 
-Profile surface_profile(const Simulation& sim, const ParticleFilter& f) {
-  const auto counts = fluid_neighbour_counts(sim);
-  const Particles& p = sim.particles();
-  const Config& c = sim.config();
+namespace {
+// Bins of width dx aligned with the initial lattice (its columns at the bin centres), so that a
+// lattice column never straddles two bins; NaN where empty.
+Profile empty_profile(const Config& c) {
   Profile prof;
-  // Bins aligned with the initial lattice (its columns at the bin centres), so that a lattice
-  // column never straddles two bins.
   prof.bin = c.dx;
   const double lattice = c.blocks.empty() ? c.domain.min[0] : c.blocks.front().min[0];
   prof.x0 = lattice - std::ceil((lattice - c.domain.min[0]) / c.dx) * c.dx;
   const auto nb = static_cast<std::size_t>(std::ceil((c.domain.max[0] - prof.x0) / c.dx));
   prof.top.assign(nb, NAN);
+  return prof;
+}
+}  // namespace
+
+Profile surface_profile(const Simulation& sim, const ParticleFilter& f) {
+  const auto counts = fluid_neighbour_counts(sim);
+  const Particles& p = sim.particles();
+  const Config& c = sim.config();
+  Profile prof = empty_profile(c);
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (!f(p, i) || counts[i] < c.front_threshold_neighbours) continue;
     const auto k = static_cast<std::size_t>((p.pos[i][0] - prof.x0) / prof.bin);
-    if (k >= nb) continue;
+    if (k >= prof.top.size()) continue;
     const double z = p.pos[i][1] + 0.5 * c.dx;
     if (!(z <= prof.top[k])) prof.top[k] = z;
   }
+  return prof;
+}
+
+Profile base_value_profile(const Simulation& sim, const ParticleFilter& f,
+                           const std::vector<double>& value) {
+  const Particles& p = sim.particles();
+  Profile prof = empty_profile(sim.config());
+  std::vector<double> lowest(prof.top.size(), HUGE_VAL);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!f(p, i)) continue;
+    const auto k = static_cast<std::size_t>((p.pos[i][0] - prof.x0) / prof.bin);
+    if (k >= prof.top.size() || !(p.pos[i][1] < lowest[k])) continue;
+    lowest[k] = p.pos[i][1];
+    prof.top[k] = value[i];
+  }
+  return prof;
+}
+
+Profile mean_value_profile(const Simulation& sim, const ParticleFilter& f,
+                           const std::vector<double>& value) {
+  const Particles& p = sim.particles();
+  Profile prof = empty_profile(sim.config());
+  std::vector<double> sum(prof.top.size(), 0.0);
+  std::vector<std::size_t> count(prof.top.size(), 0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!f(p, i)) continue;
+    const auto k = static_cast<std::size_t>((p.pos[i][0] - prof.x0) / prof.bin);
+    if (k >= prof.top.size()) continue;
+    sum[k] += value[i];
+    ++count[k];
+  }
+  for (std::size_t k = 0; k < prof.top.size(); ++k)
+    if (count[k]) prof.top[k] = sum[k] / static_cast<double>(count[k]);
   return prof;
 }
 

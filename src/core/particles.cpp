@@ -99,6 +99,10 @@ void Particles::keep_viscous_guess(bool keep) {
   viscous_guess = keep;
   keep_or_free(keep, size(), viscous_rate);
 }
+void Particles::keep_pore_state(bool keep) {
+  pore_state = keep;
+  keep_or_free(keep, size(), phi, p_excess);
+}
 void Particles::keep_background(bool keep) {
   background = keep;
   keep_or_free(keep, size(), p_background);

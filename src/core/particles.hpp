@@ -41,11 +41,15 @@ struct Particles {
   // solve's first guess is u* plus it times that solve's dt. A state field only while
   // viscous_guess (a case with the implicit update), so that a restart continues bit for bit.
   std::vector<Vec> viscous_rate;
+  // A pore-pressure phase's volume fraction and excess pore pressure (docs/MODEL_PORE_PRESSURE.md;
+  // 0 for other particles): state fields only while pore_state (a case with such a phase).
+  std::vector<double> phi, p_excess;
   bool lagged_sps = true;
   bool lagged_rheology = true;
   bool viscous_guess = true;
   bool background = true;
   bool wall_geometry = true;
+  bool pore_state = false;  // (off unless a case asks: Simulation::init)
 
   // --- derived per evaluation ---
   std::vector<double> press;        // from the EOS
@@ -88,6 +92,8 @@ struct Particles {
   void keep_position_correction(bool keep);
   // ... the wall geometry (normal, wall distance, spacing)
   void keep_wall_geometry(bool keep);
+  // ... the volume fraction and excess pore pressure
+  void keep_pore_state(bool keep);
   Vec correction(std::size_t i) const { return position_correction ? pos_correction[i] : Vec{}; }
   double background_pressure(std::size_t i) const { return background ? p_background[i] : 0.0; }
   // Append one particle (state only; derived fields are sized by resize()).
@@ -128,6 +134,10 @@ void for_each_state_field(P& p, F&& f) {
     f(p.conc_lagged);
   }
   if (p.viscous_guess) f(p.viscous_rate);
+  if (p.pore_state) {
+    f(p.phi);
+    f(p.p_excess);
+  }
 }
 
 }  // namespace sedsph

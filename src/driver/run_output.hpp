@@ -188,6 +188,13 @@ class RunOutput {
             surface_profile(sim, phase_slower_than(static_cast<int>(k), cfg_.bed_speed_threshold)));
         h << ",bed_" << cfg_.phases[k].name;
       }
+      if (sim.particles().pore_state && cfg_.phases[k].pore_pressure) {
+        const ParticleFilter in = phase_is(static_cast<int>(k));
+        cols.push_back(base_value_profile(sim, in, sim.particles().p_excess));
+        h << ",pe_base_" << cfg_.phases[k].name;
+        cols.push_back(mean_value_profile(sim, in, sim.particles().phi));
+        h << ",phi_mean_" << cfg_.phases[k].name;
+      }
     }
     std::ostringstream os;
     os << "# t = " << std::setprecision(10) << sim.time() << " s\n" << h.str() << "\n";

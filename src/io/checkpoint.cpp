@@ -111,7 +111,7 @@ namespace {
 // The flags of the optional state fields (format 3: the first two; 4: all five), written before
 // the fields.
 constexpr std::uint8_t kLaggedSps = 1, kBackground = 2, kWallGeometry = 4, kLaggedRheology = 8,
-                       kViscousGuess = 16;
+                       kViscousGuess = 16, kPoreState = 32;
 
 template <class Sink>
 void write_checkpoint_to(Sink& out, const Particles& particles, const RunState& s,
@@ -144,7 +144,8 @@ void write_checkpoint_to(Sink& out, const Particles& particles, const RunState& 
                                (particles.background ? kBackground : 0) |
                                (particles.wall_geometry ? kWallGeometry : 0) |
                                (particles.lagged_rheology ? kLaggedRheology : 0) |
-                               (particles.viscous_guess ? kViscousGuess : 0));
+                               (particles.viscous_guess ? kViscousGuess : 0) |
+                               (particles.pore_state ? kPoreState : 0));
   for_each_state_field(particles, [&](const auto& v) { w.vec(v); });
   const bool list = !built.empty() && built.size() == particles.size();
   w.template pod<std::uint8_t>(list ? 1 : 0);
@@ -209,12 +210,14 @@ Checkpoint parse_checkpoint(const std::string& b, const std::string& path) {
   const auto optional = r.pod<std::uint8_t>();  // which optional state fields follow
   const std::uint8_t known =
       version == 3 ? (kLaggedSps | kBackground)
-                   : (kLaggedSps | kBackground | kWallGeometry | kLaggedRheology | kViscousGuess);
+                   : (kLaggedSps | kBackground | kWallGeometry | kLaggedRheology | kViscousGuess |
+                      kPoreState);
   if (optional & ~known) r.fail("bad optional-field flags");
   c.particles.lagged_sps = (optional & kLaggedSps) != 0;
   c.particles.background = (optional & kBackground) != 0;
   c.particles.lagged_rheology = (optional & kLaggedRheology) != 0;
   c.particles.viscous_guess = (optional & kViscousGuess) != 0;
+  c.particles.pore_state = (optional & kPoreState) != 0;
   c.particles.wall_geometry = version == 3 || (optional & kWallGeometry) != 0;
   for_each_state_field(c.particles, [&](auto& v) { r.vec(v, n); });
   if (version >= 5) {

@@ -25,8 +25,9 @@ enum class DensityDiffusion { None, MolteniColagrossi, Fourtakas };
 enum class Rheology { Newtonian, HBP };
 enum class YieldPressure { Total, MinusBackground };
 // The sediment's friction: Mohr-Coulomb's constant sin(phi) (MODEL.md §5, the paper), or the
-// rate-dependent mu(I) of dense granular flow (Jop, Forterre & Pouliquen 2006; beyond the paper).
-enum class Friction { MohrCoulomb, MuI };
+// rate-dependent mu(I) of dense granular flow (Jop, Forterre & Pouliquen 2006; beyond the paper),
+// or its viscous-regime sibling mu(I_v) (Boyer, Guazzelli & Pouliquen 2011; beyond the paper).
+enum class Friction { MohrCoulomb, MuI, MuIv };
 // Which velocity gradient the rheology of an evaluation reads (the SPS stress, the shear rate of
 // the HBP viscosity, the concentration C): this evaluation's (a gradient pass before the force
 // pass), or the one before it, half a time step old (summed in the force pass itself; the yield
@@ -63,6 +64,16 @@ struct PhaseConfig {
   double mu_s = 0.382, mu_2 = 0.644, i0 = 0.279;  // mu(I): tan 20.9, tan 32.8 deg, Jop et al. 2006
   double grain_diameter = 0.0;                    // m (mu(I)'s inertial number)
   double grain_density = 0.0;                     // kg/m^3 (0 -> rho0)
+  // mu(I_v) and phi_eq(I_v) (docs/MODEL_PORE_PRESSURE.md): Boyer et al. 2011's values
+  double viscous_mu_1 = 0.32, viscous_mu_2 = 0.7, viscous_i0 = 0.005, phi_m = 0.585;
+  double liquid_viscosity = 0.0;  // Pa s, the pore liquid's eta_f in I_v
+  // The pore-pressure feedback (docs/MODEL_PORE_PRESSURE.md): each particle's volume fraction and
+  // excess pore pressure
+  bool pore_pressure = false;
+  double volume_fraction = 0.0;  // the initial phi
+  double dilatancy_k = 1.0;      // tan psi = K (phi - phi_eq)
+  double compressibility_a = 0.01, compressibility_sigma0 = 1000.0;  // alpha = a/(phi (p' + s0))
+  double kozeny = 180.0;  // Carman-Kozeny constant
   double shear_rate_min = 1e-6;                   // 1/s, floor on |gamma_dot|
   double eta_max = 1e30;                          // Pa s, viscosity cap
   YieldPressure yield_pressure = YieldPressure::MinusBackground;

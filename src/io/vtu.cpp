@@ -117,6 +117,11 @@ void write_vtu(const std::string& path, const Particles& p, double time) {
                 [&](std::size_t i, int) { return rh ? p.tau_y[i] : 0.0; });
   array<double>(out, "concentration", 1, n,
                 [&](std::size_t i, int) { return rh ? p.conc[i] : 0.0; });
+  if (p.pore_state) {  // (a case with the pore-pressure feedback: docs/MODEL_PORE_PRESSURE.md)
+    array<double>(out, "volume_fraction", 1, n, [&](std::size_t i, int) { return p.phi[i]; });
+    array<double>(out, "excess_pore_pressure", 1, n,
+                  [&](std::size_t i, int) { return p.p_excess[i]; });
+  }
   array<std::int32_t>(out, "id", 1, n,
                       [&](std::size_t i, int) { return static_cast<std::int32_t>(p.id[i]); });
   out.write("      </PointData>\n      <Points>\n");

@@ -9,6 +9,7 @@
 
 #include "core/particles.hpp"
 #include "io/config.hpp"
+#include "physics/pore_pressure.hpp"
 #include "physics/rheology.hpp"
 
 namespace sedsph {
@@ -20,6 +21,9 @@ struct PhaseData {
   rheology::HBPParams hbp;
   bool mu_i = false;  // the friction of mu(I) instead of Mohr-Coulomb's sin(phi)
   rheology::MuIParams mu;
+  bool mu_iv = false;        // ... or of mu(I_v) (docs/MODEL_PORE_PRESSURE.md)
+  bool pore_pressure = false;  // each particle's phi and p_e (Particles::pore_state)
+  pore::Params pore;
 };
 
 inline std::vector<PhaseData> phase_data(const Config& cfg) {
@@ -39,6 +43,12 @@ inline std::vector<PhaseData> phase_data(const Config& cfg) {
     d.hbp = {p.mu0, p.n, p.m, p.shear_rate_min, p.eta_max};
     d.mu_i = p.friction == Friction::MuI;
     d.mu = {p.mu_s, p.mu_2, p.i0, p.grain_diameter, p.grain_density};
+    d.mu_iv = p.friction == Friction::MuIv;
+    d.pore_pressure = d.mu_iv && p.pore_pressure;
+    d.pore = {p.viscous_mu_1,  p.viscous_mu_2,      p.viscous_i0,
+              p.phi_m,         p.liquid_viscosity,  p.dilatancy_k,
+              p.compressibility_a, p.compressibility_sigma0, p.grain_diameter,
+              p.kozeny};
     out.push_back(d);
   }
   return out;
@@ -69,12 +79,25 @@ inline std::vector<PhaseData> phase_data(const Config& cfg) {
   return pair_viscosity(phases[p.phase[i]], phases[p.phase[j]], p, conc, i, j);
 }
 
-// A sediment particle's yield stress (MODEL.md §5): Mohr-Coulomb (or mu(I) at the shear rate
-// `shear`) on p', the total pressure (dry) or the part above the pore-water background, plus the
-// phase's constant yield stress.
-inline double yield_stress(const PhaseData& ph, const Particles& p, std::size_t i, double shear) {
+// A sediment particle's effective pressure p' (MODEL.md §5): the total pressure (dry) or the part
+// above the pore-water background, less the excess pore pressure where the phase carries one
+// (PP-9 of docs/MODEL_PORE_PRESSURE.md).
+inline double effective_pressure(const PhaseData& ph, const Particles& p, std::size_t i) {
   const double p_eff = ph.yield_total ? p.press[i] : p.press[i] - p.background_pressure(i);
+  return ph.pore_pressure ? p_eff - p.p_excess[i] : p_eff;
+}
+
+// A sediment particle's yield stress (MODEL.md §5): Mohr-Coulomb (or mu(I), or mu(I_v) plus the
+// dilatancy angle, at the shear rate `shear`) on p', plus the phase's constant yield stress.
+inline double yield_stress(const PhaseData& ph, const Particles& p, std::size_t i, double shear) {
+  const double p_eff = effective_pressure(ph, p, i);
   if (ph.mu_i) return rheology::mu_i_stress(shear, p_eff, ph.cohesion, ph.mu) + ph.tau_y;
+  if (ph.mu_iv) {
+    const double iv = pore::viscous_number(shear, p_eff, ph.pore);
+    double mu = pore::contact_friction(iv, ph.pore);
+    if (ph.pore_pressure) mu = std::max(0.0, mu + pore::tan_dilatancy(p.phi[i], iv, ph.pore));
+    return mu * std::max(p_eff, 0.0) + ph.cohesion + ph.tau_y;
+  }
   return rheology::mohr_coulomb(p_eff, ph.sin_phi, ph.cos_phi, ph.cohesion) + ph.tau_y;
 }
 

@@ -189,6 +189,7 @@ Particles create_particles(const Config& cfg, const std::vector<TaitEOS>& eos) {
   p.keep_lagged_sps(false);
   p.keep_lagged_rheology(false);
   p.keep_viscous_guess(false);
+  p.keep_pore_state(false);
   const std::size_t expected = estimate_particles(cfg);
   p.reserve(expected + 16);
   std::vector<double> width;  // each fluid particle's column width (hydrostatic_densities)

@@ -89,6 +89,13 @@ void Simulation::init(bool fresh) {
   p_.keep_viscous_guess(cfg_.viscous_update == ViscousUpdate::Implicit);
   p_.keep_position_correction(cfg_.xsph > 0 || cfg_.shifting > 0);
   p_.keep_background(any_sediment);  // (only sediment particles get one: src/solver/setup.cpp)
+  pore_ = false;
+  for (const auto& ph : phases_) pore_ |= ph.pore_pressure;
+  p_.keep_pore_state(pore_);
+  if (fresh && pore_)  // the initial packing, and no excess pore pressure
+    for (std::size_t i = 0; i < p_.size(); ++i)
+      if (p_.is_fluid(i) && phases_[p_.phase[i]].pore_pressure)
+        p_.phi[i] = cfg_.phases[p_.phase[i]].volume_fraction;
   // the repulsive and extrapolated walls' force and no-slip terms, and shifting's wall volumes
   p_.keep_wall_geometry(cfg_.boundary != BoundaryMethod::Dynamic || cfg_.shifting > 0);
   if (fresh)
@@ -318,12 +325,17 @@ double Simulation::step() {
   // implicit.picard re-evaluations of the viscosities from the solved velocities.
   stages(
       kick, correct, [&] { implicit_viscosity(dt, cfg_.implicit.picard); }, true);
+  if (pore_) pore_pressure_step(dt);
   compute_rates();
   // SPHysics2D takes the smaller of the bounds found in the evaluations of the step.
   TimeStepBounds bmin{std::min({b0.force, b1.force, bounds_.force}),
                       std::min({b0.courant, b1.courant, bounds_.courant}),
                       std::min({b0.viscous, b1.viscous, bounds_.viscous})};
   dt_ = next_dt(bmin, limit_);
+  if (pore_dt_ < dt_) {
+    dt_ = pore_dt_;
+    limit_ = DtLimit::Darcy;
+  }
   timings_.integration +=
       seconds_since(t_step) - (timings_.neighbours + timings_.rates + timings_.viscous - before);
   if (!(dt_ >= cfg_.dt_min)) {

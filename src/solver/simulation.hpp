@@ -168,6 +168,9 @@ class Simulation {
   // Particle i's pressure (EOS) and its inputs of the force pass (pair_in_).
   void pressure_and_inputs(std::size_t i);
   void solve_viscous(double dt, const std::vector<PhaseData>& phases);
+  // The excess pore pressure and volume fraction of the pore-pressure phases over dt
+  // (pore_pressure.cpp), and the Darcy bound on the next step (pore_dt_).
+  void pore_pressure_step(double dt);
   // The force pass of the case's variant (force_pass.cpp); stress_in: the SPS stress it reads.
   void run_force_pass(const std::vector<SymTensor>& stress_in);
 
@@ -182,6 +185,9 @@ class Simulation {
   double c0_ = 0, time_ = 0, dt_ = 0;
   long steps_ = 0;
   DtLimit limit_ = DtLimit::Courant;
+  bool pore_ = false;                             // a phase with the pore-pressure feedback
+  double pore_dt_ = HUGE_VAL;                     // its Darcy bound on the step
+  std::vector<double> pore_kappa_, pore_darcy_;   // its mobilities and div(kappa grad p_e)
   std::size_t escaped_ = 0, initial_fluid_ = 0;
   std::vector<Vec> resume_list_;    // a restart's saved list positions, until init() uses them
   std::vector<Vec> list_built_at_;  // the positions at the list's last build (checkpoints)

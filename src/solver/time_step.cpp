@@ -15,6 +15,8 @@ const char* to_string(DtLimit l) {
       return "force";
     case DtLimit::Courant:
       return "courant";
+    case DtLimit::Darcy:
+      return "darcy";
     default:
       return "viscous";
   }

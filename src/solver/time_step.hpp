@@ -9,7 +9,7 @@
 namespace sedsph {
 
 // Which bound limited the time step (logged).
-enum class DtLimit { Force, Courant, Viscous };
+enum class DtLimit { Force, Courant, Viscous, Darcy };
 const char* to_string(DtLimit l);
 
 struct TimeStepBounds {
