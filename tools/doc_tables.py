@@ -7,8 +7,8 @@ or docs/ is always one that `make validate` or `make bench-full` measured.
 
 Results files in docs/results/: validation.json (tools/validate.py), bench.json and
 bench_full.json (bench/run_cases.py), options.json (bench/options.py), approximations.json
-(bench/approximations.py), collapse_aspect.json (tools/collapse_aspect.py), rondon.json
-(tools/rondon.py); the peers' times in
+(bench/approximations.py), collapse_aspect.json (tools/collapse_aspect.py), rondon.json and
+rondon_pore_pressure.json (tools/rondon.py); the peers' times in
 bench/peers.json."""
 import json
 import os
@@ -219,6 +219,30 @@ def rondon_table(ro):
             + f"\n\nMeasured on {ro['measured_on']}, commit {ro['commit']}.")
 
 
+def rondon_pore_table(ro):
+    if not ro:
+        return "not measured yet: `tools/rondon.py` (the command below)"
+    pct = lambda v: f"{100 * v:+.0f} %"  # noqa: E731
+    rows = []
+    for r in ro["results"]:
+        rows.append([r["column"], f"{r['computed_runout_cm']:.1f} cm", f"{r['measured_runout_cm']:.1f} cm",
+                     pct(r["runout_rel_err"]), f"{r['t90_s']:.2f} s", f"{r['measured_t90_s']:.2f} s",
+                     pct(r["t90_rel_err"]), f"{r['pe_base_extreme_pa']:+.0f} Pa",
+                     f"{r['mean_abs_cm']:.2f} cm ({100 * r['mean_rel']:.0f} %)"])
+    r = ro["results"][-1]
+    ratio = (f"loose/dense run-out ratio {r['ratio_loose_dense']:.2f}, measured {r['measured_ratio_loose_dense']:.2f} "
+             f"({pct(r['ratio_loose_dense'] / r['measured_ratio_loose_dense'] - 1)}; criterion 20 %).")
+    out = table(["column", "final run-out", "measured", "error (≤ 20 %)", "90 % of it at", "measured",
+                 "error (≤ 30 %)", "base p_e, extreme to then", "mean front error (of the run-out)"], rows)
+    conv = [[f"{c['dx']:g} m", f"{c['dense_runout_cm']:.1f} cm", f"{c['dense_t90_s']:.2f} s",
+             f"{c['loose_runout_cm']:.1f} cm", f"{c['loose_t90_s']:.2f} s", f"{c['ratio_loose_dense']:.2f}"]
+            for c in ro.get("convergence", [])]
+    if conv:
+        out += "\n\n" + table(["dx", "dense run-out", "its 90 % time", "loose run-out", "its 90 % time",
+                                "ratio"], conv)
+    return out + f"\n\n{ratio}\n\nMeasured on {ro['measured_on']}, commit {ro['commit']}."
+
+
 def profile_table(full, case):
     r1, r2 = find(full, case, 1), find(full, case, 2)
     if not (r1 and r2):
@@ -246,6 +270,7 @@ def generated():
     tables["approximations"] = approximations_table(load("approximations.json"))
     tables["collapse_aspect"] = collapse_aspect_table(load("collapse_aspect.json"))
     tables["rondon"] = rondon_table(load("rondon.json"))
+    tables["rondon_pore_pressure"] = rondon_pore_table(load("rondon_pore_pressure.json"))
     for case in ("sphysics_case1", "dsph_val2d"):
         tables[f"profile_{case}"] = profile_table(full, case)
     return tables

@@ -119,6 +119,17 @@ void read_phases(Reader& root, Config& cfg, const std::string& file) {
   if (cfg.phases.empty())
     root.fail(nullptr, "phase", "missing: at least one [[phase]] table is required");
   if (cfg.phases.size() > 250) root.fail(root.node("phase"), "phase", "at most 250 phases");
+  // The pore pressure drains into a clear liquid (docs/MODEL_PORE_PRESSURE.md, PP-8): without one
+  // (a dry case) it could only build up.
+  bool liquid = false;
+  for (const auto& p : cfg.phases) liquid |= !p.is_sediment();
+  const auto tables = table_array(root, "phase");
+  for (std::size_t k = 0; k < cfg.phases.size(); ++k)
+    if (cfg.phases[k].pore_pressure && cfg.phases[k].friction == Friction::MuIv && !liquid) {
+      Reader r(*tables[k], "phase", file, tables[k]);
+      r.fail(r.node("pore_pressure"), "pore_pressure",
+             "needs a Newtonian [[phase]] (the pore liquid it drains into); a dry case has none");
+    }
 }
 
 // numerics.pressure_gradient's default: Grenier's pressure term, the partner of his continuity
