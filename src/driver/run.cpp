@@ -238,7 +238,7 @@ int run_case(const Config& cfg, const RunOptions& opt) {
     }
   }
   const std::string fingerprint = fingerprint_hash(config_fingerprint(cfg));
-  const DirectoryCheck dircheck =
+  DirectoryCheck dircheck =
       restart ? check_restart_directory(dir, fingerprint) : prepare_run_directory(dir, opt.force);
   if (!dircheck.error.empty()) {
     std::cerr << "sedsph: " << dircheck.error << "\n";
@@ -248,6 +248,12 @@ int run_case(const Config& cfg, const RunOptions& opt) {
   std::unique_ptr<RunOutput> out;
   try {
     make_directories(dir);
+    // (a new or empty directory is locked here, before the first file: two runs started into
+    // it at once cannot both write it)
+    if (const std::string busy = dircheck.lock.take(dir); !busy.empty()) {
+      std::cerr << "sedsph: " << busy << "\n";
+      return kBadInput;
+    }
     if (!restart) write_run_marker(dir, {1, cfg.name, cfg.source_file, fingerprint, ""});
     out = std::make_unique<RunOutput>(cfg, dir);
   } catch (const IoError& e) {  // an output directory that cannot be created is bad input

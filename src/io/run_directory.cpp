@@ -9,6 +9,13 @@
 #include <regex>
 #include <sstream>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
 #include "io/atomic_file.hpp"
 
 namespace sedsph {
@@ -79,6 +86,33 @@ std::string fingerprint_hash(const std::string& config_fingerprint) {
   return os.str();
 }
 
+RunLock& RunLock::operator=(RunLock&& o) noexcept {
+  if (this != &o) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = o.fd_;
+    o.fd_ = -1;
+  }
+  return *this;
+}
+RunLock::~RunLock() {
+  if (fd_ >= 0) ::close(fd_);
+}
+std::string RunLock::take(const std::string& dir) {
+  if (fd_ >= 0) return "";
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return "cannot open " + dir + ": " + std::strerror(errno);
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int e = errno;
+    ::close(fd);
+    if (e == EWOULDBLOCK)
+      return dir + " is in use by another sedsph run (it holds the directory's lock); wait for it "
+                   "to end or stop it (Ctrl-C, SIGTERM) first, or choose another --out";
+    return "cannot lock " + dir + ": " + std::strerror(e);
+  }
+  fd_ = fd;
+  return "";
+}
+
 DirectoryCheck prepare_run_directory(const std::string& dir, bool force) {
   DirectoryCheck r;
   std::error_code ec;
@@ -99,7 +133,10 @@ DirectoryCheck prepare_run_directory(const std::string& dir, bool force) {
                      "choose a new or empty --out directory";
     return r;
   }
-  // --force on a marked directory: delete sedsph's own outputs, keep and name everything else.
+  // --force on a marked directory: not while another run writes it; then delete sedsph's own
+  // outputs, keep and name everything else.
+  r.error = r.lock.take(dir);
+  if (!r.error.empty()) return r;
   for (const auto& e : fs::directory_iterator(d, ec)) {
     const std::string name = e.path().filename().string();
     if (name == kRunMarker) continue;
@@ -145,11 +182,14 @@ DirectoryCheck check_restart_directory(const std::string& dir, const std::string
               " marker): --restart continues a run sedsph wrote, from its checkpoints";
     return r;
   }
-  if (marker_value(text, "fingerprint") != fingerprint)
+  if (marker_value(text, "fingerprint") != fingerprint) {
     r.error = dir + "/" + kRunMarker + " belongs to another case ('" + marker_value(text, "case") +
               "', " + marker_value(text, "case_file") +
               "): only run.end_time and run.checkpoint_interval may change on "
               "restart";
+    return r;
+  }
+  r.error = r.lock.take(dir);
   return r;
 }
 

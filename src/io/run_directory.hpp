@@ -18,10 +18,30 @@ struct RunMarker {
 // A stable 64-bit hash (FNV-1a) of the configuration fingerprint, as 16 hex digits.
 std::string fingerprint_hash(const std::string& config_fingerprint);
 
+// An exclusive advisory lock (flock) on a run directory, held by the run that writes it for
+// its whole life: another sedsph cannot --force or --restart into a directory a live run is
+// writing. Released when the object (or the process) ends.
+class RunLock {
+ public:
+  RunLock() = default;
+  RunLock(RunLock&& o) noexcept : fd_(o.fd_) { o.fd_ = -1; }
+  RunLock& operator=(RunLock&& o) noexcept;
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+  ~RunLock();
+  // Takes the lock on dir (which must exist); "" on success, else why not.
+  std::string take(const std::string& dir);
+  bool held() const { return fd_ >= 0; }
+
+ private:
+  int fd_ = -1;
+};
+
 // The outcome of preparing or checking a directory: empty `error` means it may be used.
 struct DirectoryCheck {
   std::string error;              // the refusal, for stderr (exit 2)
   std::vector<std::string> kept;  // files --force left alone (not sedsph's), relative paths
+  RunLock lock;                   // held from the check on, where the directory existed
 };
 
 // For a new run in dir: absent or empty is fine; a non-empty one needs `force` and the marker,

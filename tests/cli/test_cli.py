@@ -2,9 +2,11 @@
 """Command-line behaviour of sedsph: exit codes, error messages naming file/line/key, nothing
 written on bad input, outputs that meshio reads back, blow-up diagnostics. Usage: test_cli.py SEDSPH SRC_DIR"""
 import os
+import signal
 import subprocess
 import sys
 import tempfile
+import time
 import xml.etree.ElementTree as ET
 
 import meshio
@@ -121,5 +123,29 @@ with tempfile.TemporaryDirectory() as tmp:
     code, out = run("run", path, "--out", os.path.join(tmp, "leaky2"), "-q", "--set", "run.end_time=0.3",
                     "--set", "checks.max_escape_fraction=0.05")
     check("too many escaped particles stop the run (exit 3)", code == 3 and "max_escape_fraction" in out, out)
+
+    # A directory that a live run writes is locked: --force and --restart into it are refused
+    # (exit 2, nothing deleted); once that run has ended, --force replaces it. (The live run takes
+    # the lock before its marker and handles signals before its first frame: that frame's presence
+    # is the condition waited for.)
+    busy = os.path.join(tmp, "busy")
+    live = subprocess.Popen([SEDSPH, "run", os.path.join(CASES, "dambreak_koshizuka.toml"), "--out", busy, "-q",
+                             "--threads", "1", "--set", "run.end_time=100"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    first = os.path.join(busy, "frames", "frame_00000.vtu")
+    deadline = time.monotonic() + 120
+    while not os.path.exists(first) and live.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    check("the live run has started", os.path.exists(first) and live.poll() is None)
+    before = sorted(os.listdir(busy))
+    code, out = run("run", os.path.join(CASES, "dambreak_koshizuka.toml"), "--out", busy, "-q", "--force",
+                    "--set", "run.end_time=0.01")
+    check("--force into a live run's directory: exit 2, in use", code == 2 and "in use" in out, out)
+    check("... and nothing of it deleted", set(before) <= set(os.listdir(busy)), f"{before} -> {os.listdir(busy)}")
+    live.send_signal(signal.SIGTERM)
+    check("the live run stops on SIGTERM (exit 5)", live.wait(timeout=120) == 5)
+    code, out = run("run", os.path.join(CASES, "dambreak_koshizuka.toml"), "--out", busy, "-q", "--force",
+                    "--set", "run.end_time=0.01")
+    check("--force after it ended replaces it", code == 0, out)
 
 sys.exit(finish())
