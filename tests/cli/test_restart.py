@@ -146,10 +146,16 @@ with tempfile.TemporaryDirectory() as tmp:
           "--set", "run.output_interval=0.02", "--set", "run.checkpoint_interval=0.04"]
     ko_sets = ["--set", "run.end_time=0.06", "--set", "run.output_interval=0.01", "--set", "run.checkpoint_interval=0.02"]
     gc = [a for a in COARSE if a != "-q"] + ["--set", "run.end_time=0.12"]
+    # (the loose Rondon column with the pore-pressure feedback at dx = 0.004 m: phi and p_e too)
+    rp = ["--set", "numerics.dx=0.004", "--set", "fluid.0.min=[0.002,0.002]", "--set", "fluid.0.max=[0.062,0.05]",
+          "--set", "fluid.1.min=[0.062,0.002]", "--set", "fluid.1.max=[0.248,0.05]",
+          "--set", "fluid.2.min=[0.002,0.05]", "--set", "fluid.2.max=[0.248,0.082]", "--set", "run.end_time=0.2",
+          "--set", "run.output_interval=0.05", "--set", "run.checkpoint_interval=0.1"]
     for label, case, sets, step, threads in (
             ("Koshizuka-Oka", "dambreak_koshizuka.toml", ko_sets, 333, 1),
             ("granular collapse", "granular_collapse.toml", gc, 1777, 1),
             ("Spinewine dx = 0.02", "spinewine_dambreak.toml", sw, 77, 1),
+            ("Rondon loose, pore pressure", "rondon_loose_pore_pressure.toml", rp, 1505, 1),
             ("Koshizuka-Oka, 2 threads", "dambreak_koshizuka.toml", ko_sets, 333, 2),
             ("Spinewine dx = 0.02, 2 threads", "spinewine_dambreak.toml", sw, 77, 2)):
         straight, cut = os.path.join(tmp, "s_" + str(step) + str(threads)), os.path.join(tmp, "i_" + str(step) + str(threads))
