@@ -167,7 +167,7 @@ def main():
         ax.set_xlabel("t (s)")
         ax.set_ylabel("deposit length from the back wall (cm)")
         ax.set_title("Front")
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=7, loc="lower right")
         bx.set_xlabel("x (cm)")
         bx.set_ylabel("top of the beads (cm)")
         bx.set_title("Profiles: start and the run's end")

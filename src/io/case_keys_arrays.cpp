@@ -11,9 +11,8 @@ namespace {
 const Names<Rheology> kRheologyNames{{"newtonian", Rheology::Newtonian}, {"hbp", Rheology::HBP}};
 const Names<YieldPressure> kYieldPressureNames{{"effective", YieldPressure::MinusBackground},
                                                {"total", YieldPressure::Total}};
-const Names<Friction> kFrictionNames{{"mohr_coulomb", Friction::MohrCoulomb},
-                                     {"mu_i", Friction::MuI},
-                                     {"mu_iv", Friction::MuIv}};
+const Names<Friction> kFrictionNames{
+    {"mohr_coulomb", Friction::MohrCoulomb}, {"mu_i", Friction::MuI}, {"mu_iv", Friction::MuIv}};
 const Names<Lattice> kLatticeNames{{"square", Lattice::Square}, {"staggered", Lattice::Staggered}};
 
 template <class S>
@@ -93,8 +92,8 @@ const Table<PhaseConfig> kPhase = [] {
                             "each particle carries its volume fraction φ and excess pore pressure "
                             "p_e: dilatancy, Darcy diffusion and p' = P − P_background − p_e "
                             "(docs/MODEL_PORE_PRESSURE.md)")),
-      with_pore(number<P>("volume_fraction", &P::volume_fraction, "–", std::nullopt,
-                          {0, 1, true}, "the initial volume fraction φ of the grains")),
+      with_pore(number<P>("volume_fraction", &P::volume_fraction, "–", std::nullopt, {0, 1, true},
+                          "the initial volume fraction φ of the grains")),
       with_pore(number<P>("dilatancy_k", &P::dilatancy_k, "–", 1.0, {0, 100},
                           "K of tan ψ = K (φ − φ_eq) (Iverson & George 2014: 1)")),
       with_pore(number<P>("compressibility_a", &P::compressibility_a, "–", 0.01, {0, 10, true},

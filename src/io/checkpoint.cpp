@@ -140,12 +140,11 @@ void write_checkpoint_to(Sink& out, const Particles& particles, const RunState& 
   }
   w.str(s.config_fingerprint);
   w.template pod<std::uint64_t>(particles.size());
-  w.template pod<std::uint8_t>((particles.lagged_sps ? kLaggedSps : 0) |
-                               (particles.background ? kBackground : 0) |
-                               (particles.wall_geometry ? kWallGeometry : 0) |
-                               (particles.lagged_rheology ? kLaggedRheology : 0) |
-                               (particles.viscous_guess ? kViscousGuess : 0) |
-                               (particles.pore_state ? kPoreState : 0));
+  w.template pod<std::uint8_t>(
+      (particles.lagged_sps ? kLaggedSps : 0) | (particles.background ? kBackground : 0) |
+      (particles.wall_geometry ? kWallGeometry : 0) |
+      (particles.lagged_rheology ? kLaggedRheology : 0) |
+      (particles.viscous_guess ? kViscousGuess : 0) | (particles.pore_state ? kPoreState : 0));
   for_each_state_field(particles, [&](const auto& v) { w.vec(v); });
   const bool list = !built.empty() && built.size() == particles.size();
   w.template pod<std::uint8_t>(list ? 1 : 0);
@@ -208,10 +207,9 @@ Checkpoint parse_checkpoint(const std::string& b, const std::string& path) {
   const auto n = r.pod<std::uint64_t>();
   if (n > body) r.fail("particle count out of range");
   const auto optional = r.pod<std::uint8_t>();  // which optional state fields follow
-  const std::uint8_t known =
-      version == 3 ? (kLaggedSps | kBackground)
-                   : (kLaggedSps | kBackground | kWallGeometry | kLaggedRheology | kViscousGuess |
-                      kPoreState);
+  const std::uint8_t known = version == 3 ? (kLaggedSps | kBackground)
+                                          : (kLaggedSps | kBackground | kWallGeometry |
+                                             kLaggedRheology | kViscousGuess | kPoreState);
   if (optional & ~known) r.fail("bad optional-field flags");
   c.particles.lagged_sps = (optional & kLaggedSps) != 0;
   c.particles.background = (optional & kBackground) != 0;

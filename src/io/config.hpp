@@ -70,12 +70,12 @@ struct PhaseConfig {
   // The pore-pressure feedback (docs/MODEL_PORE_PRESSURE.md): each particle's volume fraction and
   // excess pore pressure
   bool pore_pressure = false;
-  double volume_fraction = 0.0;  // the initial phi
-  double dilatancy_k = 1.0;      // tan psi = K (phi - phi_eq)
+  double volume_fraction = 0.0;                                      // the initial phi
+  double dilatancy_k = 1.0;                                          // tan psi = K (phi - phi_eq)
   double compressibility_a = 0.01, compressibility_sigma0 = 1000.0;  // alpha = a/(phi (p' + s0))
-  double kozeny = 180.0;  // Carman-Kozeny constant
-  double shear_rate_min = 1e-6;                   // 1/s, floor on |gamma_dot|
-  double eta_max = 1e30;                          // Pa s, viscosity cap
+  double kozeny = 180.0;                                             // Carman-Kozeny constant
+  double shear_rate_min = 1e-6;                                      // 1/s, floor on |gamma_dot|
+  double eta_max = 1e30;                                             // Pa s, viscosity cap
   YieldPressure yield_pressure = YieldPressure::MinusBackground;
   bool frozen = false;  // rigid phase (fixed-bed limit)
   bool is_sediment() const { return rheology == Rheology::HBP; }

@@ -1,20 +1,19 @@
 #include "io/run_directory.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstdint>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <regex>
 #include <sstream>
-
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstring>
 
 #include "io/atomic_file.hpp"
 
@@ -105,8 +104,9 @@ std::string RunLock::take(const std::string& dir) {
     const int e = errno;
     ::close(fd);
     if (e == EWOULDBLOCK)
-      return dir + " is in use by another sedsph run (it holds the directory's lock); wait for it "
-                   "to end or stop it (Ctrl-C, SIGTERM) first, or choose another --out";
+      return dir +
+             " is in use by another sedsph run (it holds the directory's lock); wait for it "
+             "to end or stop it (Ctrl-C, SIGTERM) first, or choose another --out";
     return "cannot lock " + dir + ": " + std::strerror(e);
   }
   fd_ = fd;

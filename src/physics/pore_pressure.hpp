@@ -14,7 +14,7 @@ struct Params {
   double mu_1 = 0.32, mu_2 = 0.7, i0 = 0.005;  // mu(I_v)'s friction part (Boyer et al. 2011)
   double phi_m = 0.585;                        // the jamming fraction of phi_eq (Boyer et al. 2011)
   double eta_f = 1e-3;                         // the pore liquid's dynamic viscosity (Pa s)
-  double k_dil = 1.0;      // tan psi = k_dil (phi - phi_eq) (PP-4)
+  double k_dil = 1.0;                          // tan psi = k_dil (phi - phi_eq) (PP-4)
   double a = 0.01;         // compressibility alpha = a/(phi (p' + sigma0)) (PP-6)
   double sigma0 = 1000.0;  // Pa
   double d = 0.0;          // grain diameter (m), in the permeability
@@ -67,8 +67,8 @@ inline double mobility(double phi, const Params& q) {
 // PP-8 (a pair's share of div(kappa grad p_e) at i, Cleary & Monaghan 1999): V_j kappa_ij
 // (p_i - p_j) r_ij . grad_i W / (r^2 + eta^2), with kappa_ij = 4 k_i k_j/(k_i + k_j) (2 k for
 // equal mobilities); F = (dW/dr)/r as the pair loop gives it, so r . grad W = F r^2.
-inline double darcy_pair(double Vj, double kappa_i, double kappa_j, double dp, double r2,
-                         double F, double eta2) {
+inline double darcy_pair(double Vj, double kappa_i, double kappa_j, double dp, double r2, double F,
+                         double eta2) {
   const double s = kappa_i + kappa_j;
   const double kij = s > 0 ? 4.0 * kappa_i * kappa_j / s : 0.0;
   return Vj * kij * dp * F * r2 / (r2 + eta2);

@@ -21,7 +21,7 @@ struct PhaseData {
   rheology::HBPParams hbp;
   bool mu_i = false;  // the friction of mu(I) instead of Mohr-Coulomb's sin(phi)
   rheology::MuIParams mu;
-  bool mu_iv = false;        // ... or of mu(I_v) (docs/MODEL_PORE_PRESSURE.md)
+  bool mu_iv = false;          // ... or of mu(I_v) (docs/MODEL_PORE_PRESSURE.md)
   bool pore_pressure = false;  // each particle's phi and p_e (Particles::pore_state)
   pore::Params pore;
 };
@@ -45,10 +45,9 @@ inline std::vector<PhaseData> phase_data(const Config& cfg) {
     d.mu = {p.mu_s, p.mu_2, p.i0, p.grain_diameter, p.grain_density};
     d.mu_iv = p.friction == Friction::MuIv;
     d.pore_pressure = d.mu_iv && p.pore_pressure;
-    d.pore = {p.viscous_mu_1,  p.viscous_mu_2,      p.viscous_i0,
-              p.phi_m,         p.liquid_viscosity,  p.dilatancy_k,
-              p.compressibility_a, p.compressibility_sigma0, p.grain_diameter,
-              p.kozeny};
+    d.pore = {p.viscous_mu_1,     p.viscous_mu_2, p.viscous_i0,        p.phi_m,
+              p.liquid_viscosity, p.dilatancy_k,  p.compressibility_a, p.compressibility_sigma0,
+              p.grain_diameter,   p.kozeny};
     out.push_back(d);
   }
   return out;

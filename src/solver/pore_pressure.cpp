@@ -67,8 +67,9 @@ void Simulation::pore_pressure_step(double dt) {
     for (std::size_t i = b; i < e; ++i) {
       if (!is_pore(i)) continue;
       const PhaseData& ph = phases_[p.phase[i]];
-      const pore::State s = pore::advance(p.phi[i], p.p_excess[i], p.shear_rate[i],
-                                          effective_pressure(ph, p, i), pore_darcy_[i], dt, ph.pore);
+      const pore::State s =
+          pore::advance(p.phi[i], p.p_excess[i], p.shear_rate[i], effective_pressure(ph, p, i),
+                        pore_darcy_[i], dt, ph.pore);
       p.phi[i] = s.phi;
       p.p_excess[i] = s.p_e;
       const double alpha = s.alpha;

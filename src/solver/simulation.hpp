@@ -185,9 +185,9 @@ class Simulation {
   double c0_ = 0, time_ = 0, dt_ = 0;
   long steps_ = 0;
   DtLimit limit_ = DtLimit::Courant;
-  bool pore_ = false;                             // a phase with the pore-pressure feedback
-  double pore_dt_ = HUGE_VAL;                     // its Darcy bound on the step
-  std::vector<double> pore_kappa_, pore_darcy_;   // its mobilities and div(kappa grad p_e)
+  bool pore_ = false;                            // a phase with the pore-pressure feedback
+  double pore_dt_ = HUGE_VAL;                    // its Darcy bound on the step
+  std::vector<double> pore_kappa_, pore_darcy_;  // its mobilities and div(kappa grad p_e)
   std::size_t escaped_ = 0, initial_fluid_ = 0;
   std::vector<Vec> resume_list_;    // a restart's saved list positions, until init() uses them
   std::vector<Vec> list_built_at_;  // the positions at the list's last build (checkpoints)

@@ -58,7 +58,8 @@ TEST(PorePressure, DilatancyAtConstantShearRate) {
       if (phi0 == 0.60) err_prev = err;
     }
   }
-  // undrained (no Darcy flux): the skeleton's dilation is all taken by p_e, alpha dp_e/dt = -div u_s
+  // undrained (no Darcy flux): the skeleton's dilation is all taken by p_e, alpha dp_e/dt = -div
+  // u_s
   const State s = advance(0.60, 0.0, shear, p_eff, 0.0, 1e-3, q);
   const double div_us = shear * tan_dilatancy(0.60, viscous_number(shear, p_eff, q), q);
   EXPECT_NEAR(s.p_e, -1e-3 * div_us / compressibility(0.60, p_eff, q), 1e-12);
@@ -137,7 +138,8 @@ double terzaghi_error(double dx) {
     const double Tnow = sim.time() * cv / (H * H);
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (!p.is_fluid(i) || p.phase[i] != 1 || std::fabs(p.pos[i][0] - 0.05) > 0.6 * dx) continue;
-      worst = std::max(worst, std::fabs(p.p_excess[i] - terzaghi(H - p.pos[i][1], H, Tnow, p0)) / p0);
+      worst =
+          std::max(worst, std::fabs(p.p_excess[i] - terzaghi(H - p.pos[i][1], H, Tnow, p0)) / p0);
     }
   }
   return worst;
