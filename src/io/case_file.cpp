@@ -132,6 +132,24 @@ void read_phases(Reader& root, Config& cfg, const std::string& file) {
     }
 }
 
+// physics.body_force_phases names phases of the case, each once.
+void check_body_force_phases(const toml::table& top, const Config& cfg, const std::string& file) {
+  const toml::table* t = top["physics"].as_table();
+  if (!t || cfg.body_force_phases.empty()) return;
+  Reader r(*t, "physics", file, t);
+  std::set<std::string> seen;
+  for (const auto& name : cfg.body_force_phases) {
+    bool known = false;
+    for (const auto& p : cfg.phases) known |= p.name == name;
+    if (!known)
+      r.fail(r.node("body_force_phases"), "body_force_phases",
+             "no [[phase]] is named \"" + name + "\"");
+    if (!seen.insert(name).second)
+      r.fail(r.node("body_force_phases"), "body_force_phases",
+             "phase \"" + name + "\" is listed twice");
+  }
+}
+
 // numerics.pressure_gradient's default: Grenier's pressure term, the partner of his continuity
 // form, where phases of different density meet; the paper's printed P-10 (symmetric) otherwise
 // (docs/VALIDATION.md).
@@ -242,6 +260,7 @@ Config build_config(const toml::table& top, const std::string& file) {
   read_table(root, top, checks_table(), cfg, cfg, file);
   read_table(root, top, analysis_table(), cfg, cfg, file);
   read_phases(root, cfg, file);
+  check_body_force_phases(top, cfg, file);
   if (!pressure_given) resolve_pressure_gradient(cfg);
   check_lagged_gradient(cfg, gradient_node, file);
   read_blocks(root, cfg, file);

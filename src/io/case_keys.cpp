@@ -78,13 +78,49 @@ const Table<Config> kDomain = [] {
   return t;
 }();
 
+// physics.body_force_phases: a list of [[phase]] names (checked against them once they are read:
+// io/case_file.cpp).
+Key<Config> phase_names() {
+  Key<Config> k{"body_force_phases",
+                "[string, …]",
+                "–",
+                "every phase",
+                "`[[phase]]` names",
+                "the phases that body_force drives (e.g. [\"water\"]: a current over a sand bed "
+                "that does not drag the sand by the force itself)",
+                {},
+                {},
+                {},
+                {}};
+  k.read = [](Config& c, Reader& r, const Config&) {
+    const toml::node* n = r.node("body_force_phases");
+    if (!n) return;
+    const toml::array* a = n->as_array();
+    if (!a || a->empty())
+      r.fail(n, "body_force_phases", "expected a non-empty array of phase names");
+    for (const auto& e : *a) {
+      if (!e.is_string()) r.fail(n, "body_force_phases", "expected phase names (strings)");
+      c.body_force_phases.push_back(*e.value<std::string>());
+    }
+  };
+  k.write = [](const Config& c, toml::table& out) {
+    if (c.body_force_phases.empty()) return;
+    toml::array a;
+    for (const auto& s : c.body_force_phases) a.push_back(s);
+    out.insert("body_force_phases", a);
+  };
+  return k;
+}
+
 const Table<Config> kPhysics = [] {
   auto t = plain<Config>("physics", false, "");
   t.keys = {
       vec<Config>("gravity", &Config::gravity, "m/s²", Vec{{0.0, -9.81}},
                   "gravitational acceleration"),
       vec<Config>("body_force", &Config::body_force, "m/s²", Vec{},
-                  "extra acceleration on every fluid particle (channel flows)"),
+                  "extra acceleration on the fluid particles of `body_force_phases` (channel "
+                  "flows, currents)"),
+      phase_names(),
   };
   return t;
 }();

@@ -120,7 +120,8 @@ struct Config {
   bool periodic_x = false;
   // [physics]
   Vec gravity{{0.0, -9.81}};
-  Vec body_force{};  // extra acceleration on fluid particles (m/s^2)
+  Vec body_force{};                            // extra acceleration on fluid particles (m/s^2)
+  std::vector<std::string> body_force_phases;  // the phases it acts on (empty: every one)
   // [numerics]
   double dx = 0.01, h_factor = 1.3;
   KernelType kernel = KernelType::CubicSpline;

@@ -468,7 +468,7 @@ struct ForcePass {
       if (out.position_correction) out.pos_correction[i] = Vec{};
       return;
     }
-    out.acc[i] = a.a + gravity + body_force;
+    out.acc[i] = a.a + gravity + (phases[p.phase[i]].driven ? body_force : Vec{});
     // the position update's correction: XSPH, and the shifting velocity -A h |u_i| grad C_i, so
     // that the step displaces the particle by -A h |u_i| dt grad C_i (Lind et al. 2012)
     // (a case with XSPH or shifting has Xsph: without it there is no position correction)

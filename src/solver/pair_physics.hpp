@@ -16,6 +16,7 @@ namespace sedsph {
 
 struct PhaseData {
   bool sediment = false, frozen = false;
+  bool driven = true;  // physics.body_force acts on it (physics.body_force_phases)
   double rho0 = 1000, nu = 1e-6, sin_phi = 0, cos_phi = 1, cohesion = 0, tau_y = 0;
   bool yield_total = false;
   rheology::HBPParams hbp;
@@ -32,6 +33,9 @@ inline std::vector<PhaseData> phase_data(const Config& cfg) {
     PhaseData d;
     d.sediment = p.is_sediment();
     d.frozen = p.frozen;
+    d.driven = cfg.body_force_phases.empty() ||
+               std::find(cfg.body_force_phases.begin(), cfg.body_force_phases.end(), p.name) !=
+                   cfg.body_force_phases.end();
     d.rho0 = p.rho0;
     d.nu = p.nu;
     const double phi = p.phi_deg * M_PI / 180.0;
