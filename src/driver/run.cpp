@@ -276,7 +276,9 @@ int run_case(const Config& cfg, const RunOptions& opt) {
                      rs.escaped,
                      rs.initial_fluid,
                      static_cast<DtLimit>(rs.dt_limit),
-                     std::move(rs.list_built_at)};
+                     std::move(rs.list_built_at),
+                     rs.current_integral,
+                     rs.current ? rs.current_force : NAN};
       rs.list_built_at = {};
       simp = std::make_unique<Simulation>(cfg, std::move(ckpt.particles), r);
       out->resume(rs);
@@ -320,6 +322,9 @@ int run_case(const Config& cfg, const RunOptions& opt) {
       rs.escaped = sim.escaped();
       rs.initial_fluid = sim.initial_fluid();
       rs.dt_limit = static_cast<std::uint32_t>(sim.dt_limit());
+      rs.current = std::isfinite(cfg.target_velocity);
+      rs.current_integral = sim.current_integral();
+      rs.current_force = sim.body_force()[0];
       rs.wall_seconds = wall();
       const std::string f = out->checkpoint(sim, rs);
       out->log("checkpoint " + f + " at t = " + std::to_string(sim.time()) + " s");

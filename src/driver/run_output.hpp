@@ -40,7 +40,10 @@ class RunOutput {
     std::ostringstream h;
     h << "time,step,dt,dt_limit,kinetic_energy";
     for (const auto& ph : cfg.phases) h << ",mass_" << ph.name;
-    h << ",max_speed,n_fluid,n_boundary,n_escaped,front_x,wall_seconds\n";
+    h << ",max_speed,n_fluid,n_boundary,n_escaped,front_x";
+    current_ = std::isfinite(cfg.target_velocity);
+    if (current_) h << ",body_force_x";  // (the current's controller: physics.target_velocity)
+    h << ",wall_seconds\n";
     header_ = h.str();
     // The front is that of the water when there is water and sediment, else of all the fluid.
     bool any_water = false, any_sediment = false;
@@ -100,7 +103,9 @@ class RunOutput {
       << to_string(sim.dt_limit()) << "," << s.kinetic_energy;
     for (double m : s.mass_per_phase) r << "," << std::setprecision(17) << m;
     r << std::setprecision(10) << "," << s.max_speed << "," << s.fluid << "," << s.boundary << ","
-      << sim.escaped() << "," << front_position(sim, front_filter_) << "," << wall << "\n";
+      << sim.escaped() << "," << front_position(sim, front_filter_);
+    if (current_) r << "," << std::setprecision(17) << sim.body_force()[0] << std::setprecision(10);
+    r << "," << wall << "\n";
     pending_ += r.str();
     ++nrows_;
   }
@@ -211,7 +216,9 @@ class RunOutput {
   std::ofstream log_;
   std::string header_, pending_;  // the series' header; its rows not yet in the file
   std::uint64_t nrows_ = 0;
-  bool series_started_ = false;  // series.csv holds the header and the rows before pending_
+  bool series_started_ = false;
+  bool current_ = false;  // series.csv carries the controller's body force  // series.csv holds the
+                          // header and the rows before pending_
   std::vector<PvdEntry> frames_;
   ParticleFilter front_filter_ = any_fluid();
 };

@@ -121,6 +121,16 @@ const Table<Config> kPhysics = [] {
                   "extra acceleration on the fluid particles of `body_force_phases` (channel "
                   "flows, currents)"),
       phase_names(),
+      optional_number<Config>(
+          "target_velocity", &Config::target_velocity, "m/s", NAN, "none", {-1e6, 1e6},
+          "the mean x velocity of the driven phases' fluid particles that a controller holds by "
+          "adjusting body_force's x (its value in the case: the first guess): F = F0 + 2e/τ + "
+          "∫e dt/τ², e = target − mean velocity, once a step"),
+      only_if<Config>(
+          number<Config>("controller_time", &Config::controller_time, "s", 0.1, {0, 1e6, true},
+                         "τ of the controller (critically damped for a flow "
+                         "without drag): shorter than the flow's own time"),
+          [](const Config& c) { return std::isfinite(c.target_velocity); }, "with target_velocity"),
   };
   return t;
 }();

@@ -111,7 +111,7 @@ namespace {
 // The flags of the optional state fields (format 3: the first two; 4: all five), written before
 // the fields.
 constexpr std::uint8_t kLaggedSps = 1, kBackground = 2, kWallGeometry = 4, kLaggedRheology = 8,
-                       kViscousGuess = 16, kPoreState = 32;
+                       kViscousGuess = 16, kPoreState = 32, kCurrent = 64;
 
 template <class Sink>
 void write_checkpoint_to(Sink& out, const Particles& particles, const RunState& s,
@@ -144,8 +144,13 @@ void write_checkpoint_to(Sink& out, const Particles& particles, const RunState& 
       (particles.lagged_sps ? kLaggedSps : 0) | (particles.background ? kBackground : 0) |
       (particles.wall_geometry ? kWallGeometry : 0) |
       (particles.lagged_rheology ? kLaggedRheology : 0) |
-      (particles.viscous_guess ? kViscousGuess : 0) | (particles.pore_state ? kPoreState : 0));
+      (particles.viscous_guess ? kViscousGuess : 0) | (particles.pore_state ? kPoreState : 0) |
+      (s.current ? kCurrent : 0));
   for_each_state_field(particles, [&](const auto& v) { w.vec(v); });
+  if (s.current) {  // (physics.target_velocity: the controller's state)
+    w.pod(s.current_integral);
+    w.pod(s.current_force);
+  }
   const bool list = !built.empty() && built.size() == particles.size();
   w.template pod<std::uint8_t>(list ? 1 : 0);
   if (list) w.vec(built);
@@ -207,9 +212,10 @@ Checkpoint parse_checkpoint(const std::string& b, const std::string& path) {
   const auto n = r.pod<std::uint64_t>();
   if (n > body) r.fail("particle count out of range");
   const auto optional = r.pod<std::uint8_t>();  // which optional state fields follow
-  const std::uint8_t known = version == 3 ? (kLaggedSps | kBackground)
-                                          : (kLaggedSps | kBackground | kWallGeometry |
-                                             kLaggedRheology | kViscousGuess | kPoreState);
+  const std::uint8_t known = version == 3
+                                 ? (kLaggedSps | kBackground)
+                                 : (kLaggedSps | kBackground | kWallGeometry | kLaggedRheology |
+                                    kViscousGuess | kPoreState | kCurrent);
   if (optional & ~known) r.fail("bad optional-field flags");
   c.particles.lagged_sps = (optional & kLaggedSps) != 0;
   c.particles.background = (optional & kBackground) != 0;
@@ -218,6 +224,11 @@ Checkpoint parse_checkpoint(const std::string& b, const std::string& path) {
   c.particles.pore_state = (optional & kPoreState) != 0;
   c.particles.wall_geometry = version == 3 || (optional & kWallGeometry) != 0;
   for_each_state_field(c.particles, [&](auto& v) { r.vec(v, n); });
+  s.current = (optional & kCurrent) != 0;
+  if (s.current) {
+    s.current_integral = r.pod<double>();
+    s.current_force = r.pod<double>();
+  }
   if (version >= 5) {
     const auto has_list = r.pod<std::uint8_t>();
     if (has_list > 1) r.fail("bad list flag");

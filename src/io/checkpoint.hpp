@@ -36,6 +36,9 @@ struct RunState {
   // solver: the positions at the neighbour list's last build, in the particles' order (empty in
   // formats 3 and 4)
   std::vector<Vec> list_built_at;
+  // solver: the current's controller (physics.target_velocity; saved only with it)
+  bool current = false;
+  double current_integral = 0, current_force = 0;
 };
 
 struct Checkpoint {

@@ -122,6 +122,9 @@ struct Config {
   Vec gravity{{0.0, -9.81}};
   Vec body_force{};                            // extra acceleration on fluid particles (m/s^2)
   std::vector<std::string> body_force_phases;  // the phases it acts on (empty: every one)
+  // A current's target: the mean x velocity of the driven phases that a controller adjusts
+  // body_force's x to (NaN: none), and the controller's time (s).
+  double target_velocity = NAN, controller_time = 0.1;
   // [numerics]
   double dx = 0.01, h_factor = 1.3;
   KernelType kernel = KernelType::CubicSpline;

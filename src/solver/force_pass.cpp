@@ -66,6 +66,7 @@ void Simulation::run_force_pass(const std::vector<SymTensor>& stress_in) {
         .h = h,
         .iota2 = 0.01 * h * h,  // (MODEL.md §4: iota^2 = 0.01 h^2)
         .delta_h_c0 = cfg_.diffusion_delta * h * c0_,
+        .body_force = body_force_,
         .csr = implicit ? &csr_ : nullptr,
         .stress_in = stress_in,
         .conc_in = p.rheology_fields ? (lagged_rheology_ ? p.conc_lagged : p.conc).data() : nullptr,

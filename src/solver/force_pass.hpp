@@ -39,7 +39,8 @@ struct ForceSetup {
   const PairInputs& in;
   std::vector<ForceTotals>& totals;  // one per thread
   double h, iota2, delta_h_c0;
-  ViscousCSR* csr;                          // the implicit update's rows (else null)
+  Vec body_force;   // physics.body_force, or the current's controller's (Simulation::body_force_)
+  ViscousCSR* csr;  // the implicit update's rows (else null)
   const std::vector<SymTensor>& stress_in;  // the SPS (or yield) stress / rho that the pass reads
   const double* conc_in;                    // the concentrations of Owen's viscosity
   VelocityGradient vg;                      // the lagged gradient's operator
@@ -117,7 +118,7 @@ struct ForcePass {
         boundary(s.cfg.boundary),
         eos(s.eos),
         gravity(s.cfg.gravity),
-        body_force(s.cfg.body_force),
+        body_force(s.body_force),
         xsph_eps(s.cfg.xsph),
         shifting(s.cfg.shifting),
         tensile_on(s.inv_w_dp),

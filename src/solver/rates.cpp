@@ -62,7 +62,7 @@ void Simulation::compute_rates() {
   }
   if (cfg_.boundary == BoundaryMethod::Extrapolated) {
     with_kernel(cfg_.kernel, cfg_.h(), [&](const auto& kernel) {
-      const WallPressurePass w{p, cfg_.gravity, cfg_.gravity + cfg_.body_force, phases_, p};
+      const WallPressurePass w{p, cfg_.gravity, cfg_.gravity + body_force_, phases_, p};
       for_each_pair(serial_, neighbours_, p.pos, kernel, w);
     });
   }

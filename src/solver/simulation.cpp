@@ -22,7 +22,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 }  // namespace
 
-Simulation::Simulation(const Config& cfg) : cfg_(cfg) {
+Simulation::Simulation(const Config& cfg) : cfg_(cfg), body_force_(cfg.body_force) {
   c0_ = resolve_sound_speed(cfg_);
   for (const auto& ph : cfg_.phases) eos_.emplace_back(ph.rho0, c0_);
   p_ = create_particles(cfg_, eos_);
@@ -39,6 +39,9 @@ Simulation::Simulation(const Config& cfg, Particles saved, const SolverResume& r
       escaped_(r.escaped),
       initial_fluid_(r.initial_fluid),
       resume_list_(r.list_built_at) {
+  body_force_ = cfg_.body_force;
+  if (std::isfinite(r.current_force)) body_force_[0] = r.current_force;
+  current_integral_ = r.current_integral;
   c0_ = resolve_sound_speed(cfg_);
   for (const auto& ph : cfg_.phases) eos_.emplace_back(ph.rho0, c0_);
   for (std::size_t i = 0; i < p_.size(); ++i)
@@ -201,6 +204,24 @@ void Simulation::rebuild_neighbours_at(const std::vector<Vec>& built_at) {
 }
 
 // (the per-particle updates and checks inline: they run in update_and_check's loop)
+// physics.target_velocity: a PI controller on the driven phases' mass-weighted mean x velocity U,
+// F = F0 + 2 e/tau + (integral of e dt)/tau^2 with e = target - U: for dU/dt = F (no drag) the
+// error decays as (1 + t/tau) e^(-t/tau), critically damped; at a steady state e = 0 and F
+// balances the drag. Once a step, after the corrector (the end-of-step rates use the new F).
+void Simulation::control_current(double dt) {
+  const Particles& p = p_;
+  double mu = 0, m = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.is_fluid(i) && phases_[p.phase[i]].driven && !phases_[p.phase[i]].frozen) {
+      mu += p.mass[i] * p.vel[i][0];
+      m += p.mass[i];
+    }
+  if (!(m > 0)) return;
+  const double e = cfg_.target_velocity - mu / m, tau = cfg_.controller_time;
+  current_integral_ += e * dt;
+  body_force_[0] = cfg_.body_force[0] + 2.0 * e / tau + current_integral_ / (tau * tau);
+}
+
 // Fluid particles outside the domain box are removed and counted (DualSPHysics's "excluded").
 [[gnu::always_inline]] inline bool Simulation::escapes(std::size_t i) const {
   return p_.kind[i] == Kind::Fluid && !cfg_.domain.contains(p_.pos[i]);
@@ -326,6 +347,7 @@ double Simulation::step() {
   stages(
       kick, correct, [&] { implicit_viscosity(dt, cfg_.implicit.picard); }, true);
   if (pore_) pore_pressure_step(dt);
+  if (std::isfinite(cfg_.target_velocity)) control_current(dt);
   compute_rates();
   // SPHysics2D takes the smaller of the bounds found in the evaluations of the step.
   TimeStepBounds bmin{std::min({b0.force, b1.force, bounds_.force}),

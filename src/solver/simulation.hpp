@@ -40,6 +40,8 @@ struct SolverResume {
   // The positions at the neighbour list's last build (empty: build afresh): the list is rebuilt
   // from them exactly as it was, so the run continues bit for bit from any step.
   std::vector<Vec> list_built_at;
+  // the current's controller: its integral of the error and its body force's x
+  double current_integral = 0, current_force = NAN;
 };
 
 // Where the time of the steps goes (for the benchmarks and the run log).
@@ -111,6 +113,10 @@ class Simulation {
   long step_count() const { return steps_; }
   DtLimit dt_limit() const { return limit_; }
   std::size_t escaped() const { return escaped_; }
+  // The body force of the driven phases (physics.body_force, its x set by the current's
+  // controller where physics.target_velocity is given) and that controller's integral.
+  const Vec& body_force() const { return body_force_; }
+  double current_integral() const { return current_integral_; }
   std::size_t initial_fluid() const { return initial_fluid_; }
   const Config& config() const { return cfg_; }
   Particles& particles() { return p_; }
@@ -185,6 +191,10 @@ class Simulation {
   double c0_ = 0, time_ = 0, dt_ = 0;
   long steps_ = 0;
   DtLimit limit_ = DtLimit::Courant;
+  Vec body_force_{};
+  double current_integral_ = 0;  // the controller's integral of target - mean velocity (m)
+  // The current's controller over the step just taken (simulation.cpp).
+  void control_current(double dt);
   bool pore_ = false;                            // a phase with the pore-pressure feedback
   double pore_dt_ = HUGE_VAL;                    // its Darcy bound on the step
   std::vector<double> pore_kappa_, pore_darcy_;  // its mobilities and div(kappa grad p_e)
