@@ -8,7 +8,8 @@ free (core/stripe_dealer.hpp), so a block is swept by one thread in one run and 
 the next. The results must not depend on it: a block's body inlined at two call sites may be
 contracted into FMAs differently in each (docs/DECISIONS.md, "one call site"). The case: Spinewine coarse (dx = 0.02 m, 5,158 particles:
 two blocks of the short loops, one per thread, the implicit viscous update and the list-mode
-force pass) and the SPHysics2D dam break (the force pass in SIMD lanes)."""
+force pass), the SPHysics2D dam break (the force pass in SIMD lanes) and the loose Rondon column
+with the pore-pressure feedback (5,668 particles: its Darcy pass and update in parallel)."""
 import os
 import subprocess
 import sys
@@ -25,6 +26,8 @@ CASES = {
                              "--set", "run.output_interval=0.005"]),
     "SPHysics2D dam break": (os.path.join(SRC, "bench", "cases", "dambreak_sphysics_case1.toml"),
                              ["--set", "run.end_time=0.05", "--set", "run.output_interval=0.005"]),
+    "Rondon loose, pore pressure": (os.path.join(SRC, "cases", "rondon_loose_pore_pressure.toml"),
+                                    ["--set", "run.end_time=0.02", "--set", "run.output_interval=0.002"]),
 }
 RUNS = 3
 
