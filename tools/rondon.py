@@ -147,7 +147,7 @@ def main():
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
         with_pe = any(c[4] is not None for c in curves.values())
-        fig, axes = plt.subplots(1, 3 if with_pe else 2, figsize=(16 if with_pe else 11, 4))
+        fig, axes = plt.subplots(1, 3 if with_pe else 2, figsize=(16 if with_pe else 11, 4.8))
         ax, bx = axes[0], axes[1]
         for col, c in (("dense", "tab:blue"), ("loose", "tab:red")):
             if col not in curves:
@@ -167,7 +167,7 @@ def main():
         ax.set_xlabel("t (s)")
         ax.set_ylabel("deposit length from the back wall (cm)")
         ax.set_title("Front")
-        ax.legend(fontsize=7, loc="lower right")
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=2)
         bx.set_xlabel("x (cm)")
         bx.set_ylabel("top of the beads (cm)")
         bx.set_title("Profiles: start and the run's end")
