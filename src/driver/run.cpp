@@ -313,6 +313,7 @@ int run_case(const Config& cfg, const RunOptions& opt) {
     }
     if (!restart) {
       out->series_row(sim, 0);
+      out->gauge_rows(sim);
       out->frame(sim);
     }
     auto save_checkpoint = [&] {
@@ -367,6 +368,7 @@ int run_case(const Config& cfg, const RunOptions& opt) {
         out->series_row(sim, wall());
         while (rs.next_row <= sim.time() + eps_t) rs.next_row += cfg.series_interval;
       }
+      out->gauge_rows(sim);
       if (sim.step_count() == interrupt_step_for_testing()) g_signal = SIGTERM;
       const bool interrupted = g_signal.load() != 0;
       if (interrupted) hold_for_second_signal_if_testing();

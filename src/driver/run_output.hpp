@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/gauges.hpp"
 #include "analysis/observables.hpp"
 #include "io/atomic_file.hpp"
 #include "io/case_file.hpp"
@@ -33,6 +35,10 @@ class RunOutput {
   RunOutput(const Config& cfg, std::string dir) : cfg_(cfg), dir_(std::move(dir)) {
     make_directories(dir_ + "/frames");
     make_directories(dir_ + "/profiles");
+    eps_t_ = 1e-12 * cfg.end_time;
+    for (const auto& g : cfg.gauges)
+      gauges_.push_back({&g, dir_ + "/gauges/" + g.name + ".csv", gauge_header(cfg, g)});
+    if (!gauges_.empty()) make_directories(dir_ + "/gauges");
     make_directories(dir_ + "/checkpoints");
     log_.open(dir_ + "/run.log", std::ios::app);
     if (!log_) throw IoError("cannot write " + dir_ + "/run.log");
@@ -87,7 +93,17 @@ class RunOutput {
     std::filesystem::remove(dir_ + "/frames/blowup.vtu", ec);
     std::filesystem::remove(dir_ + "/frames/interrupted.vtu", ec);
     write_file_atomic(dir_ + "/frames.pvd", pvd_document(frames_));
+    for (auto& g : gauges_) resume_gauge(g, s.time);
     flush_series();
+  }
+
+  // A row of each gauge whose time has come (its first at t = 0), every `interval` after.
+  void gauge_rows(const Simulation& sim) {
+    for (auto& g : gauges_)
+      if (sim.time() >= g.next - eps_t_) {
+        g.pending += gauge_row(sim, *g.cfg);
+        while (g.next <= sim.time() + eps_t_) g.next += g.cfg->interval;
+      }
   }
 
   void log(const std::string& line) {
@@ -149,6 +165,7 @@ class RunOutput {
     out.commit();
     pending_.clear();
     series_started_ = true;
+    for (auto& g : gauges_) flush_gauge(g);
   }
 
   // A checkpoint named by its step; the two newest are kept.
@@ -217,8 +234,54 @@ class RunOutput {
   std::string header_, pending_;  // the series' header; its rows not yet in the file
   std::uint64_t nrows_ = 0;
   bool series_started_ = false;
-  bool current_ = false;  // series.csv carries the controller's body force  // series.csv holds the
-                          // header and the rows before pending_
+  bool current_ = false;  // series.csv carries the controller's body force
+  // A gauge's file, its rows since the last flush and its next time.
+  struct GaugeFile {
+    const GaugeConfig* cfg;
+    std::string path, header, pending;
+    bool started = false;
+    double next = 0;
+  };
+  std::vector<GaugeFile> gauges_;
+  double eps_t_ = 0;
+
+  // As flush_series: the file rewritten atomically with the new rows appended.
+  void flush_gauge(GaugeFile& g) {
+    if (g.started && g.pending.empty()) return;
+    AtomicFile out(g.path);
+    if (!g.started) {
+      out.write(g.header);
+    } else {
+      std::ifstream in(g.path, std::ios::binary);
+      if (!in) throw IoError("cannot read " + g.path);
+      char chunk[1 << 14];
+      while (in.read(chunk, sizeof chunk) || in.gcount() > 0)
+        out.write(chunk, static_cast<std::size_t>(in.gcount()));
+    }
+    out.write(g.pending);
+    out.commit();
+    g.pending.clear();
+    g.started = true;
+  }
+  // A restart: the rows up to the checkpoint's time t kept (their times have 17 digits: exact),
+  // and the gauge's schedule replayed up to t as the run made it.
+  void resume_gauge(GaugeFile& g, double t) {
+    std::ifstream in(g.path);
+    AtomicFile out(g.path);
+    out.write(g.header);
+    std::string line;
+    std::getline(in, line);  // (the header)
+    while (std::getline(in, line)) {
+      if (!(std::strtod(line.c_str(), nullptr) <= t)) break;
+      out.write(line);
+      out.put('\n');
+    }
+    out.commit();
+    g.started = true;
+    g.next = 0;
+    while (g.next <= t + eps_t_) g.next += g.cfg->interval;
+  }  // series.csv holds the
+     // header and the rows before pending_
   std::vector<PvdEntry> frames_;
   ParticleFilter front_filter_ = any_fluid();
 };

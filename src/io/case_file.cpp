@@ -226,6 +226,31 @@ void read_walls(Reader& root, Config& cfg, const std::string& file) {
   }
 }
 
+void read_gauges(Reader& root, Config& cfg, const std::string& file) {
+  std::set<std::string> names;
+  for (const toml::table* t : table_array(root, "gauge")) {
+    Reader r(*t, "gauge", file, t);
+    GaugeConfig g;
+    case_keys::read_keys(case_keys::gauge_table(), r, g, cfg);
+    const bool ok_name =
+        !g.name.empty() && g.name.size() <= 64 && g.name[0] != '.' &&
+        std::all_of(g.name.begin(), g.name.end(), [](char c) {
+          return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+        });
+    if (!ok_name)
+      r.fail(r.node("name"), "name",
+             "expected 1-64 letters, digits, '_', '-' or '.', not starting with '.'");
+    if (!names.insert(g.name).second)
+      r.fail(r.node("name"), "name", "gauge \"" + g.name + "\" is defined twice");
+    if (g.kind == GaugeKind::Point && !cfg.domain.contains(g.at))
+      r.fail(r.node("at"), "at", "the point lies outside the [domain] box");
+    if (g.kind == GaugeKind::Line && !(g.x >= cfg.domain.min[0] && g.x <= cfg.domain.max[0]))
+      r.fail(r.node("x"), "x", "the line lies outside the [domain] box");
+    if (g.interval == 0) g.interval = cfg.series_interval;
+    cfg.gauges.push_back(g);
+  }
+}
+
 // Checks of the whole case.
 void check_case(const Config& cfg, const std::string& file) {
   if (cfg.periodic_x && (cfg.domain.max[0] - cfg.domain.min[0]) < 3 * cfg.support())
@@ -265,6 +290,7 @@ Config build_config(const toml::table& top, const std::string& file) {
   check_lagged_gradient(cfg, gradient_node, file);
   read_blocks(root, cfg, file);
   read_walls(root, cfg, file);
+  read_gauges(root, cfg, file);
   root.finish();
   check_case(cfg, file);
   return cfg;

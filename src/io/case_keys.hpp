@@ -67,6 +67,7 @@ const Table<Config>& analysis_table();
 const Table<PhaseConfig>& phase_table();
 const Table<BlockConfig>& fluid_table();
 const Table<WallConfig>& wall_table();
+const Table<GaugeConfig>& gauge_table();
 
 // The enums' names (shared by the reader, the writer and the docs).
 const Names<KernelType>& kernel_names();

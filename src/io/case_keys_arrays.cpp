@@ -201,7 +201,33 @@ const Table<WallConfig> kWall = [] {
 }  // namespace
 
 const Table<PhaseConfig>& phase_table() { return kPhase; }
+using G = GaugeConfig;
+const Names<GaugeKind> kGaugeKindNames{{"point", GaugeKind::Point}, {"line", GaugeKind::Line}};
+
+const Table<GaugeConfig> kGauge = [] {
+  auto t = array<G>("gauge", false, " (zero or more): a measurement written to gauges/NAME.csv");
+  const auto point = [](const G& g) { return g.kind == GaugeKind::Point; };
+  const auto line = [](const G& g) { return g.kind == GaugeKind::Line; };
+  t.keys = {
+      string<G>("name", &G::name, std::nullopt,
+                "unique; letters, digits, '_', '-', '.': the file gauges/NAME.csv"),
+      choice<G>("kind", &G::kind, kGaugeKindNames, GaugeKind::Point,
+                "\"point\": pressure, u, w, density, Shepard-interpolated over the fluid "
+                "neighbours (\"dry\" where their kernel sum is below ½); \"line\": on the vertical "
+                "line x, the free-surface elevation and the top of each phase (the profiles' "
+                "rule)"),
+      only_if<G>(vec<G>("at", &G::at, "m", std::nullopt, "the point (inside the [domain] box)"),
+                 point, "with kind = \"point\""),
+      only_if<G>(number<G>("x", &G::x, "m", std::nullopt, {-1e9, 1e9}, "the line's x"), line,
+                 "with kind = \"line\""),
+      number<G>("interval", &G::interval, "s", 0.0, {0, 1e9},
+                "time between rows (0: run.series_interval)"),
+  };
+  return t;
+}();
+
 const Table<BlockConfig>& fluid_table() { return kFluid; }
+const Table<GaugeConfig>& gauge_table() { return kGauge; }
 const Table<WallConfig>& wall_table() { return kWall; }
 
 }  // namespace sedsph::case_keys

@@ -25,6 +25,7 @@ std::string to_toml(const Config& c) {
   array(phase_table(), c.phases);
   array(fluid_table(), c.blocks);
   array(wall_table(), c.walls);
+  array(gauge_table(), c.gauges);
   std::ostringstream os;
   os << "# Resolved configuration written by sedsph " SEDSPH_VERSION " (every default applied)\n"
      << t << "\n";

@@ -86,6 +86,17 @@ struct PhaseConfig {
 // and min_x + i s, up to max (inclusive): the same particle density 1/dx^2.
 enum class Lattice { Square, Staggered };
 
+// A gauge (`[[gauge]]`): at a point, the kernel-interpolated pressure, velocity and density; on a
+// vertical line, the free surface and the top of each phase. Written to gauges/NAME.csv.
+enum class GaugeKind { Point, Line };
+struct GaugeConfig {
+  std::string name;
+  GaugeKind kind = GaugeKind::Point;
+  Vec at{};             // point
+  double x = NAN;       // line: the vertical line x = this
+  double interval = 0;  // s (0: run.series_interval)
+};
+
 struct BlockConfig {
   std::string phase;
   int phase_index = 0;
@@ -120,7 +131,8 @@ struct Config {
   bool periodic_x = false;
   // [physics]
   Vec gravity{{0.0, -9.81}};
-  Vec body_force{};                            // extra acceleration on fluid particles (m/s^2)
+  Vec body_force{};  // extra acceleration on fluid particles (m/s^2)
+  std::vector<GaugeConfig> gauges;
   std::vector<std::string> body_force_phases;  // the phases it acts on (empty: every one)
   // A current's target: the mean x velocity of the driven phases that a controller adjusts
   // body_force's x to (NaN: none), and the controller's time (s).

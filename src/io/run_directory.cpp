@@ -36,6 +36,7 @@ const OutputFolder kFolders[] = {
     {"frames", std::regex(R"((frame_[0-9]{5,}|blowup|interrupted)\.vtu(\.tmp\.[0-9]+)?)")},
     {"profiles", std::regex(R"(frame_[0-9]{5,}\.csv(\.tmp\.[0-9]+)?)")},
     {"checkpoints", std::regex(R"(ckpt_[0-9]{10,}\.bin(\.tmp\.[0-9]+)?)")},
+    {"gauges", std::regex(R"([A-Za-z0-9_-][A-Za-z0-9_.-]{0,63}\.csv(\.tmp\.[0-9]+)?)")},
 };
 
 bool regular_file(const fs::path& p) {

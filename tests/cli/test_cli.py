@@ -124,6 +124,41 @@ with tempfile.TemporaryDirectory() as tmp:
                     "--set", "checks.max_escape_fraction=0.05")
     check("too many escaped particles stop the run (exit 3)", code == 3 and "max_escape_fraction" in out, out)
 
+    # Gauges: a point (dry in the air above the column at the start, wet once the surge arrives)
+    # and a line; an interrupted run restarted continues every gauge file without a gap, byte for
+    # byte as the straight run's (the rows' times have 17 digits: the restart keeps its rows exactly).
+    gauged = os.path.join(tmp, "gauged.toml")
+    with open(gauged, "w") as f:
+        f.write(GOOD + '\n[[gauge]]\nname = "P_floor"\nat = [0.3, 0.01]\ninterval = 0.005\n'
+                '[[gauge]]\nname = "H1"\nkind = "line"\nx = 0.1\n')
+    sets = ["--set", "run.end_time=0.3", "--set", "run.checkpoint_interval=0.1", "-q", "--threads", "1"]
+    straight, cut = os.path.join(tmp, "g_straight"), os.path.join(tmp, "g_cut")
+    code, out = run("run", gauged, "--out", straight, *sets)
+    check("a run with gauges", code == 0, out)
+    p = subprocess.run([SEDSPH, "run", gauged, "--out", cut, *sets], capture_output=True, text=True,
+                       env={**os.environ, "SEDSPH_TEST_INTERRUPT_AT_STEP": "1501"})
+    code, out = run("run", gauged, "--restart", cut, *sets)
+    check("the gauged run interrupted and restarted", p.returncode == 5 and code == 0, p.stderr + out)
+    for g in ("P_floor", "H1"):
+        a = open(os.path.join(straight, "gauges", g + ".csv")).read()
+        b = open(os.path.join(cut, "gauges", g + ".csv")).read()
+        check(f"gauge {g}: the restarted file is the straight run's, byte for byte", a == b)
+    rows = open(os.path.join(straight, "gauges", "P_floor.csv")).read().splitlines()
+    check("P_floor: header, dry before the surge, wet after it",
+          rows[0] == "time,pressure,u,w,density" and rows[1].endswith("dry,dry,dry,dry") and
+          "dry" not in rows[-1] and len(rows) > 55, f"{rows[:2]} ... {rows[-1]} ({len(rows)} rows)")
+    wet = [r.split(",") for r in rows[1:] if "dry" not in r]
+    measured = os.path.join(tmp, "measured.csv")
+    with open(measured, "w") as f:
+        f.write("# the gauge's own rows, 10 Pa higher\ntime,pressure\n")
+        f.writelines(f"{r[0]},{float(r[1]) + 10.0}\n" for r in wet)
+    t = subprocess.run(["/usr/bin/python3", os.path.join(SRC, "tools", "gauge.py"), "compare",
+                        os.path.join(straight, "gauges", "P_floor.csv"), measured], capture_output=True, text=True)
+    check("tools/gauge.py: a measured series 10 Pa above the gauge gives a mean |error| of 10",
+          t.returncode == 0 and "mean |error| 10," in t.stdout, t.stdout + t.stderr)
+    rows = open(os.path.join(straight, "gauges", "H1.csv")).read().splitlines()
+    check("H1: header with the elevation and the top of each phase", rows[0] == "time,elevation,top_water", rows[0])
+
     # A directory that a live run writes is locked: --force and --restart into it are refused
     # (exit 2, nothing deleted); once that run has ended, --force replaces it. (The live run takes
     # the lock before its marker and handles signals before its first frame: that frame's presence
