@@ -53,8 +53,9 @@ std::string gauge_row(const Simulation& sim, const GaugeConfig& g) {
       r << ",dry,dry,dry,dry";
     return r.str() + "\n";
   }
+  const auto counts = fluid_neighbour_counts(sim);
   auto top_at = [&](const ParticleFilter& f) {
-    const Profile prof = surface_profile(sim, f);
+    const Profile prof = surface_profile(sim, f, counts);
     const double k = std::floor((g.x - prof.x0) / prof.bin);
     if (k < 0 || k >= static_cast<double>(prof.top.size())) return std::string("dry");
     const double z = prof.top[static_cast<std::size_t>(k)];

@@ -1,7 +1,6 @@
 // Gauges (`[[gauge]]`): what a run measures at a point or on a vertical line, one CSV row each.
 #pragma once
 #include <string>
-#include <vector>
 
 #include "io/config.hpp"
 #include "solver/simulation.hpp"

@@ -104,7 +104,11 @@ Profile empty_profile(const Config& c) {
 }  // namespace
 
 Profile surface_profile(const Simulation& sim, const ParticleFilter& f) {
-  const auto counts = fluid_neighbour_counts(sim);
+  return surface_profile(sim, f, fluid_neighbour_counts(sim));
+}
+
+Profile surface_profile(const Simulation& sim, const ParticleFilter& f,
+                        const std::vector<std::uint16_t>& counts) {
   const Particles& p = sim.particles();
   const Config& c = sim.config();
   Profile prof = empty_profile(c);

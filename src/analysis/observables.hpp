@@ -29,6 +29,9 @@ struct Profile {
 };
 // Top of the selected mass on bins of width dx (z of the highest non-isolated particle + dx/2).
 Profile surface_profile(const Simulation& sim, const ParticleFilter& f);
+// ... with the fluid neighbour counts given (several profiles of one state share them)
+Profile surface_profile(const Simulation& sim, const ParticleFilter& f,
+                        const std::vector<std::uint16_t>& counts);
 // Per bin, the value of the selected mass's lowest particle, or the mean over its particles.
 Profile base_value_profile(const Simulation& sim, const ParticleFilter& f,
                            const std::vector<double>& value);

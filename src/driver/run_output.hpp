@@ -146,26 +146,10 @@ class RunOutput {
     flush_series();
   }
 
-  // The file rewritten atomically with the rows since the last flush appended: the rows already
-  // written are copied from the file, not kept in memory (a long run has many thousands).
+  // series.csv and the gauges' files, each rewritten with its rows since the last flush appended.
   void flush_series() {
-    if (series_started_ && pending_.empty()) return;
-    const std::string path = dir_ + "/series.csv";
-    AtomicFile out(path);
-    if (!series_started_) {
-      out.write(header_);
-    } else {
-      std::ifstream in(path, std::ios::binary);
-      if (!in) throw IoError("cannot read " + path);
-      char chunk[1 << 14];
-      while (in.read(chunk, sizeof chunk) || in.gcount() > 0)
-        out.write(chunk, static_cast<std::size_t>(in.gcount()));
-    }
-    out.write(pending_);
-    out.commit();
-    pending_.clear();
-    series_started_ = true;
-    for (auto& g : gauges_) flush_gauge(g);
+    append_rows(dir_ + "/series.csv", header_, pending_, series_started_);
+    for (auto& g : gauges_) append_rows(g.path, g.header, g.pending, g.started);
   }
 
   // A checkpoint named by its step; the two newest are kept.
@@ -202,12 +186,13 @@ class RunOutput {
     std::vector<Profile> cols;
     std::ostringstream h;
     h << "x";
+    const auto counts = fluid_neighbour_counts(sim);
     for (std::size_t k = 0; k < cfg_.phases.size(); ++k) {
-      cols.push_back(surface_profile(sim, phase_is(static_cast<int>(k))));
+      cols.push_back(surface_profile(sim, phase_is(static_cast<int>(k)), counts));
       h << ",top_" << cfg_.phases[k].name;
       if (cfg_.phases[k].is_sediment()) {
-        cols.push_back(
-            surface_profile(sim, phase_slower_than(static_cast<int>(k), cfg_.bed_speed_threshold)));
+        cols.push_back(surface_profile(
+            sim, phase_slower_than(static_cast<int>(k), cfg_.bed_speed_threshold), counts));
         h << ",bed_" << cfg_.phases[k].name;
       }
       if (sim.particles().pore_state && cfg_.phases[k].pore_pressure) {
@@ -233,8 +218,8 @@ class RunOutput {
   std::ofstream log_;
   std::string header_, pending_;  // the series' header; its rows not yet in the file
   std::uint64_t nrows_ = 0;
-  bool series_started_ = false;
-  bool current_ = false;  // series.csv carries the controller's body force
+  bool series_started_ = false;  // series.csv holds the header and the rows before pending_
+  bool current_ = false;         // series.csv carries the controller's body force
   // A gauge's file, its rows since the last flush and its next time.
   struct GaugeFile {
     const GaugeConfig* cfg;
@@ -245,23 +230,26 @@ class RunOutput {
   std::vector<GaugeFile> gauges_;
   double eps_t_ = 0;
 
-  // As flush_series: the file rewritten atomically with the new rows appended.
-  void flush_gauge(GaugeFile& g) {
-    if (g.started && g.pending.empty()) return;
-    AtomicFile out(g.path);
-    if (!g.started) {
-      out.write(g.header);
+  // A CSV file rewritten atomically with `pending` appended (the header first if not `started`):
+  // the rows already written are copied from the file, not kept in memory (a long run has many
+  // thousands).
+  static void append_rows(const std::string& path, const std::string& header, std::string& pending,
+                          bool& started) {
+    if (started && pending.empty()) return;
+    AtomicFile out(path);
+    if (!started) {
+      out.write(header);
     } else {
-      std::ifstream in(g.path, std::ios::binary);
-      if (!in) throw IoError("cannot read " + g.path);
+      std::ifstream in(path, std::ios::binary);
+      if (!in) throw IoError("cannot read " + path);
       char chunk[1 << 14];
       while (in.read(chunk, sizeof chunk) || in.gcount() > 0)
         out.write(chunk, static_cast<std::size_t>(in.gcount()));
     }
-    out.write(g.pending);
+    out.write(pending);
     out.commit();
-    g.pending.clear();
-    g.started = true;
+    pending.clear();
+    started = true;
   }
   // A restart: the rows up to the checkpoint's time t kept (their times have 17 digits: exact),
   // and the gauge's schedule replayed up to t as the run made it.
@@ -280,8 +268,7 @@ class RunOutput {
     g.started = true;
     g.next = 0;
     while (g.next <= t + eps_t_) g.next += g.cfg->interval;
-  }  // series.csv holds the
-     // header and the rows before pending_
+  }
   std::vector<PvdEntry> frames_;
   ParticleFilter front_filter_ = any_fluid();
 };

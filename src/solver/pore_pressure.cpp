@@ -72,8 +72,7 @@ void Simulation::pore_pressure_step(double dt) {
                         pore_darcy_[i], dt, ph.pore);
       p.phi[i] = s.phi;
       p.p_excess[i] = s.p_e;
-      const double alpha = s.alpha;
-      if (pore_kappa_[i] > 0) r = std::min(r, alpha / pore_kappa_[i]);
+      if (pore_kappa_[i] > 0) r = std::min(r, s.alpha / pore_kappa_[i]);
     }
     atomic_min(ratio, r);
   });

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "io/case_file.hpp"
@@ -150,7 +151,7 @@ double terzaghi_error(double dx) {
 // with dx (the drained top and the impermeable bottom lie half a spacing beyond the last rows).
 TEST(PorePressure, DarcyDiffusionIsTerzaghiConsolidation) {
   const double coarse = terzaghi_error(0.02), fine = terzaghi_error(0.01);
-  if (getenv("TZ_DEBUG")) printf("Terzaghi error: %.4f at H/10, %.4f at H/20\n", coarse, fine);
+  std::printf("Terzaghi error: %.4f at H/10, %.4f at H/20\n", coarse, fine);  // (VALIDATION.md)
   EXPECT_LT(fine, 0.03);
   EXPECT_LT(fine, 0.75 * coarse);
 }
