@@ -17,7 +17,7 @@ std::string gauge_header(const Config& cfg, const GaugeConfig& g) {
   return h + "\n";
 }
 
-bool interpolate_point(const Simulation& sim, const Vec& at, PointValues& v) {
+bool interpolate_point(const Simulation& sim, const Vec& at, PointValues& v, double min_sum) {
   const Particles& p = sim.particles();
   const Config& c = sim.config();
   double sw = 0, sp = 0, su = 0, sz = 0, sr = 0;
@@ -37,7 +37,7 @@ bool interpolate_point(const Simulation& sim, const Vec& at, PointValues& v) {
     }
   });
   v.kernel_sum = sw;
-  if (!(sw >= 0.5)) return false;
+  if (!(sw >= min_sum)) return false;
   v = {sp / sw, su / sw, sz / sw, sr / sw, sw};
   return true;
 }
@@ -47,7 +47,7 @@ std::string gauge_row(const Simulation& sim, const GaugeConfig& g) {
   r << std::setprecision(17) << sim.time() << std::setprecision(10);
   if (g.kind == GaugeKind::Point) {
     PointValues v;
-    if (interpolate_point(sim, g.at, v))
+    if (interpolate_point(sim, g.at, v, g.min_kernel_sum))
       r << "," << v.pressure << "," << v.u << "," << v.w << "," << v.density;
     else
       r << ",dry,dry,dry,dry";

@@ -20,7 +20,8 @@ struct Particles {
   std::vector<std::uint8_t> phase;  // fluid: phase index; boundary: index of its fluid-facing phase
   std::vector<std::uint8_t> layer;  // boundary: 0 on the wall line (repulsive source), 1.. outward
   std::vector<std::uint8_t> no_slip;  // boundary: takes part in the viscous sum
-  std::vector<std::uint16_t> motion;  // boundary: motion index (0 = fixed)
+  std::vector<std::uint16_t> wall;    // boundary: its [[wall]]'s index + 1 where the wall moves or
+                                      // is named (0: neither)
   std::vector<std::uint32_t> id;      // stable identity across sorting
   // The wall geometry of a boundary particle: state fields only while wall_geometry (the
   // repulsive and pressure-extrapolated walls, and shifting, read them; dynamic boundary
@@ -118,7 +119,7 @@ void for_each_state_field(P& p, F&& f) {
   f(p.phase);
   f(p.layer);
   f(p.no_slip);
-  f(p.motion);
+  f(p.wall);
   f(p.id);
   if (p.wall_geometry) {
     f(p.normal);

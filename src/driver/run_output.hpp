@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -16,6 +17,7 @@
 
 #include "analysis/gauges.hpp"
 #include "analysis/observables.hpp"
+#include "analysis/wall_loads.hpp"
 #include "io/atomic_file.hpp"
 #include "io/case_file.hpp"
 #include "io/checkpoint.hpp"
@@ -37,8 +39,16 @@ class RunOutput {
     make_directories(dir_ + "/profiles");
     eps_t_ = 1e-12 * cfg.end_time;
     for (const auto& g : cfg.gauges)
-      gauges_.push_back({&g, dir_ + "/gauges/" + g.name + ".csv", gauge_header(cfg, g)});
+      gauges_.push_back({dir_ + "/gauges/" + g.name + ".csv", gauge_header(cfg, g), g.interval,
+                         [&g](const Simulation& sim) { return gauge_row(sim, g); }});
     if (!gauges_.empty()) make_directories(dir_ + "/gauges");
+    // the named walls' loads: forces.csv, a row per series row
+    for (const auto& w : cfg.walls)
+      if (!w.name.empty()) {
+        gauges_.push_back({dir_ + "/forces.csv", forces_header(cfg), cfg.series_interval,
+                           [](const Simulation& sim) { return forces_row(sim); }});
+        break;
+      }
     make_directories(dir_ + "/checkpoints");
     log_.open(dir_ + "/run.log", std::ios::app);
     if (!log_) throw IoError("cannot write " + dir_ + "/run.log");
@@ -97,12 +107,13 @@ class RunOutput {
     flush_series();
   }
 
-  // A row of each gauge whose time has come (its first at t = 0), every `interval` after.
+  // A row of each gauge (and of forces.csv) whose time has come (its first at t = 0), every
+  // `interval` after.
   void gauge_rows(const Simulation& sim) {
     for (auto& g : gauges_)
       if (sim.time() >= g.next - eps_t_) {
-        g.pending += gauge_row(sim, *g.cfg);
-        while (g.next <= sim.time() + eps_t_) g.next += g.cfg->interval;
+        g.pending += g.row(sim);
+        while (g.next <= sim.time() + eps_t_) g.next += g.interval;
       }
   }
 
@@ -220,10 +231,12 @@ class RunOutput {
   std::uint64_t nrows_ = 0;
   bool series_started_ = false;  // series.csv holds the header and the rows before pending_
   bool current_ = false;         // series.csv carries the controller's body force
-  // A gauge's file, its rows since the last flush and its next time.
+  // A gauge's file (or forces.csv), its rows since the last flush and its next time.
   struct GaugeFile {
-    const GaugeConfig* cfg;
-    std::string path, header, pending;
+    std::string path, header;
+    double interval;
+    std::function<std::string(const Simulation&)> row;
+    std::string pending{};
     bool started = false;
     double next = 0;
   };
@@ -267,7 +280,7 @@ class RunOutput {
     out.commit();
     g.started = true;
     g.next = 0;
-    while (g.next <= t + eps_t_) g.next += g.cfg->interval;
+    while (g.next <= t + eps_t_) g.next += g.interval;
   }
   std::vector<PvdEntry> frames_;
   ParticleFilter front_filter_ = any_fluid();

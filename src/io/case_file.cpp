@@ -215,13 +215,29 @@ void read_blocks(Reader& root, Config& cfg, const std::string& file) {
     }
 }
 
+// A name that becomes a file's (gauges/NAME.csv) or a column's (forces.csv).
+bool valid_output_name(const std::string& n, bool dots) {
+  return !n.empty() && n.size() <= 64 && n[0] != '.' &&
+         std::all_of(n.begin(), n.end(), [&](char c) {
+           return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' ||
+                  (dots && c == '.');
+         });
+}
+
 void read_walls(Reader& root, Config& cfg, const std::string& file) {
+  std::set<std::string> names;
   for (const toml::table* t : table_array(root, "wall")) {
     Reader r(*t, "wall", file, t);
     WallConfig w;
     w.line = r.line();
     case_keys::read_keys(case_keys::wall_table(), r, w, cfg);
     w.moving = norm(w.velocity) > 0;
+    if (r.node("name")) {
+      if (!valid_output_name(w.name, false))
+        r.fail(r.node("name"), "name", "expected 1-64 letters, digits, '_' or '-'");
+      if (!names.insert(w.name).second)
+        r.fail(r.node("name"), "name", "wall \"" + w.name + "\" is named twice");
+    }
     cfg.walls.push_back(w);
   }
 }
@@ -232,12 +248,7 @@ void read_gauges(Reader& root, Config& cfg, const std::string& file) {
     Reader r(*t, "gauge", file, t);
     GaugeConfig g;
     case_keys::read_keys(case_keys::gauge_table(), r, g, cfg);
-    const bool ok_name =
-        !g.name.empty() && g.name.size() <= 64 && g.name[0] != '.' &&
-        std::all_of(g.name.begin(), g.name.end(), [](char c) {
-          return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
-        });
-    if (!ok_name)
+    if (!valid_output_name(g.name, true))
       r.fail(r.node("name"), "name",
              "expected 1-64 letters, digits, '_', '-' or '.', not starting with '.'");
     if (!names.insert(g.name).second)

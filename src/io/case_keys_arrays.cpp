@@ -178,7 +178,20 @@ const Table<WallConfig> kWall = [] {
     for (const auto& p : w.points) pts.push_back(to_array(p));
     out.insert("points", pts);
   };
+  // (an unnamed wall's resolved config.toml has no name key)
+  Key<W> wall_name = string<W>("name", &W::name, std::string(),
+                               "the fluid's force and moment on the wall are written to "
+                               "forces.csv (unique; letters, digits, '_', '-')");
+  wall_name.write = [](const W& w, toml::table& out) {
+    if (!w.name.empty()) out.insert("name", w.name);
+  };
   t.keys = {
+      wall_name,
+      only_if<W>(
+          vec<W>("moment_about", &W::moment_about, "m", Vec{},
+                 "the point about which its moment is taken (anticlockwise positive, x to "
+                 "the right, z up)"),
+          [](const W& w) { return !w.name.empty(); }, "with name"),
       points,
       boolean<W>("closed", &W::closed, false, "join the last point to the first"),
       integer<W>("layers", &W::layers, 1, 1, 10,
@@ -213,7 +226,8 @@ const Table<GaugeConfig> kGauge = [] {
                 "unique; letters, digits, '_', '-', '.': the file gauges/NAME.csv"),
       choice<G>("kind", &G::kind, kGaugeKindNames, GaugeKind::Point,
                 "\"point\": pressure, u, w, density, Shepard-interpolated over the fluid "
-                "neighbours (\"dry\" where their kernel sum is below ½); \"line\": on the vertical "
+                "neighbours (\"dry\" where their kernel sum is below min_kernel_sum); \"line\": on "
+                "the vertical "
                 "line x, the free-surface elevation and the top of each phase (the profiles' "
                 "rule)"),
       only_if<G>(vec<G>("at", &G::at, "m", std::nullopt, "the point (inside the [domain] box)"),
@@ -222,6 +236,10 @@ const Table<GaugeConfig> kGauge = [] {
                  "with kind = \"line\""),
       number<G>("interval", &G::interval, "s", 0.0, {0, 1e9},
                 "time between rows (0: run.series_interval)"),
+      only_if<G>(number<G>("min_kernel_sum", &G::min_kernel_sum, "–", 0.5, {0, 1, true},
+                           "\"dry\" below this kernel sum sum_j V_j W_j of the fluid: ½ in open "
+                           "water; a point on a wall sees about ½ of a kernel, in a corner ¼"),
+                 point, "with kind = \"point\""),
   };
   return t;
 }();

@@ -92,9 +92,10 @@ enum class GaugeKind { Point, Line };
 struct GaugeConfig {
   std::string name;
   GaugeKind kind = GaugeKind::Point;
-  Vec at{};             // point
-  double x = NAN;       // line: the vertical line x = this
-  double interval = 0;  // s (0: run.series_interval)
+  Vec at{};                     // point
+  double x = NAN;               // line: the vertical line x = this
+  double interval = 0;          // s (0: run.series_interval)
+  double min_kernel_sum = 0.5;  // point: "dry" below this fluid kernel sum
 };
 
 struct BlockConfig {
@@ -106,6 +107,8 @@ struct BlockConfig {
 };
 
 struct WallConfig {
+  std::string name;  // a named wall's loads go to forces.csv ("": none)
+  Vec moment_about;  // the point of its moment
   std::vector<Vec> points;
   int layers = 1;
   double spacing = 0;  // 0 -> dx

@@ -26,7 +26,7 @@ namespace fs = std::filesystem;
 // The names sedsph gives its outputs, per folder of a run directory; a temporary of the atomic
 // writer is such a name followed by ".tmp.<pid>".
 const std::regex kTopFiles(
-    R"((config\.toml|run\.log|series\.csv|frames\.pvd|performance\.json)(\.tmp\.[0-9]+)?)");
+    R"((config\.toml|run\.log|series\.csv|forces\.csv|frames\.pvd|performance\.json)(\.tmp\.[0-9]+)?)");
 const std::regex kMarkerTemp(R"(\.sedsph-run\.tmp\.[0-9]+)");
 struct OutputFolder {
   const char* name;

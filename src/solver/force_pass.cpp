@@ -77,7 +77,8 @@ void Simulation::run_force_pass(const std::vector<SymTensor>& stress_in) {
         .inv_w_dx = cfg_.shifting > 0 ? 1.0 / kernel.W(cfg_.dx) : 0.0,
         .inv_w_dp =
             cfg_.tensile_correction ? 1.0 / kernel.W(pair::tensile_spacing(cfg_.kernel) * h) : 0.0,
-        .lanes = lanes_};
+        .lanes = lanes_,
+        .wall_force = wall_loads_ ? wall_force_.data() : nullptr};
     auto run = [&](auto mix, auto fused, auto extras, auto xsph) {
       const ForcePass<decltype(mix)::value, decltype(fused)::value, decltype(extras)::value,
                       decltype(xsph)::value>

@@ -50,6 +50,10 @@ struct ForceSetup {
   double inv_w_dx;           // numerics.shifting: 1/W(dx) (0: off)
   double inv_w_dp;           // numerics.tensile_correction: 1/W(dp) (0: off)
   bool lanes;                // Simulation::set_lanes
+  // The walls' loads (a case with a named wall, else null): per boundary particle j and fluid
+  // phase k, wall_force[j * phases + k] = -sum_i m_i a_ij over the fluid i of phase k, the
+  // reaction of the momentum terms of its pairs (zeroed before the pass).
+  Vec* wall_force;
 };
 
 // The pass for one phase mix, lagged-gradient sums, Extras (implicit rows, shifting or
@@ -101,6 +105,8 @@ struct ForcePass {
   double xsph_eps, shifting;  // numerics.xsph, numerics.shifting
   double tensile_on;          // (the tensile correction: R_i in the pass's context)
   bool lanes_on;
+  Vec* wall_force;
+  std::size_t n_phases;
   PhaseData phase0;  // the phase of a one-phase case
   Terms terms;
 
@@ -123,6 +129,8 @@ struct ForcePass {
         shifting(s.cfg.shifting),
         tensile_on(s.inv_w_dp),
         lanes_on(s.lanes),
+        wall_force(s.wall_force),
+        n_phases(s.phases.size()),
         phase0(s.phases[0]),
         terms(make_all(s, static_cast<Terms*>(nullptr))) {}
 
@@ -422,6 +430,14 @@ struct ForcePass {
                1.0 / (nb.r2 + iota2),
                boundary != BoundaryMethod::Dynamic};
     l.sigma = std::max(l.sigma, std::fabs(w.ur) * w.inv_r2e);
+    if (!wall_force) return wall_terms(w, a, l);
+    // The wall's load: the pair's share of a_i, from the sum before and after (j is written by
+    // the thread of this pair only: the loop's colouring, as for j's accumulator).
+    const Vec before = a.a;
+    wall_terms(w, a, l);
+    wall_force[j * n_phases + p.phase[i]] -= (a.a - before) * p.mass[i];
+  }
+  void wall_terms(const WallPair& w, Acc& a, Local& l) const {
     switch (boundary) {
       case BoundaryMethod::Repulsive:
         return fold_wall(w, a, l, RepulsiveWallTerms{});

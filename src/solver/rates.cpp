@@ -72,6 +72,7 @@ void Simulation::compute_rates() {
     // then carry nu_ij geo, and the assembly computes no pair viscosity.
     csr_.with_nu = cfg_.implicit.picard == 0;
   }
+  if (wall_loads_) wall_force_.assign(n * cfg_.phases.size(), Vec{});
   run_force_pass(stress_in);
   update_bounds();
   ++timings_.evaluations;

@@ -29,7 +29,7 @@ double resolve_sound_speed(const Config& cfg) {
 
 namespace {
 
-void add_wall(Particles& p, const WallConfig& w, std::uint16_t motion, double rho_ref, int dim,
+void add_wall(Particles& p, const WallConfig& w, std::uint16_t wall, double rho_ref, int dim,
               const Config& cfg) {
   std::vector<Vec> pts = w.points;
   if (w.closed) pts.push_back(pts.front());
@@ -68,7 +68,7 @@ void add_wall(Particles& p, const WallConfig& w, std::uint16_t motion, double rh
       const std::size_t i = p.size() - 1;
       p.layer[i] = static_cast<std::uint8_t>(layer);
       p.no_slip[i] = w.no_slip;
-      p.motion[i] = motion;
+      p.wall[i] = wall;
       p.normal[i] = ns[k];
       p.wall_dist[i] = off;
       p.spacing[i] = w.spacing;
@@ -218,8 +218,10 @@ Particles create_particles(const Config& cfg, const std::vector<TaitEOS>& eos) {
         add(Vec{{b.min[0] + (ix + 0.5) * cfg.dx, b.min[1] + (iz + 0.5) * cfg.dx}}, cfg.dx);
   }
   for (std::size_t w = 0; w < cfg.walls.size(); ++w)
-    add_wall(p, cfg.walls[w], cfg.walls[w].moving ? static_cast<std::uint16_t>(w + 1) : 0,
-             cfg.phases[0].rho0, kDim, cfg);
+    add_wall(
+        p, cfg.walls[w],
+        cfg.walls[w].moving || !cfg.walls[w].name.empty() ? static_cast<std::uint16_t>(w + 1) : 0,
+        cfg.phases[0].rho0, kDim, cfg);
   for (std::size_t i = 0; i < p.size(); ++i) p.id[i] = static_cast<std::uint32_t>(i);
   width.resize(p.size(), 0.0);
   if (cfg.hydrostatic_init) hydrostatic_densities(p, cfg, eos, width);

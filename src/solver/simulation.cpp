@@ -45,7 +45,7 @@ Simulation::Simulation(const Config& cfg, Particles saved, const SolverResume& r
   c0_ = resolve_sound_speed(cfg_);
   for (const auto& ph : cfg_.phases) eos_.emplace_back(ph.rho0, c0_);
   for (std::size_t i = 0; i < p_.size(); ++i)
-    if (p_.phase[i] >= cfg_.phases.size() || (p_.motion[i] > cfg_.walls.size()))
+    if (p_.phase[i] >= cfg_.phases.size() || (p_.wall[i] > cfg_.walls.size()))
       throw std::runtime_error("the saved particles do not match the case's phases and walls");
   init(false);
 }
@@ -95,6 +95,8 @@ void Simulation::init(bool fresh) {
   pore_ = false;
   for (const auto& ph : phases_) pore_ |= ph.pore_pressure;
   p_.keep_pore_state(pore_);
+  wall_loads_ = std::any_of(cfg_.walls.begin(), cfg_.walls.end(),
+                            [](const WallConfig& w) { return !w.name.empty(); });
   if (fresh && pore_)  // the initial packing, and no excess pore pressure
     for (std::size_t i = 0; i < p_.size(); ++i)
       if (p_.is_fluid(i) && phases_[p_.phase[i]].pore_pressure)
@@ -194,8 +196,9 @@ void Simulation::rebuild_neighbours_at(const std::vector<Vec>& built_at) {
 // Prescribed motion: wall particles move with their wall's velocity while it is active.
 [[gnu::always_inline]] inline void Simulation::move_boundary(std::size_t i, double t_from,
                                                              double t_to) {
-  if (p_.kind[i] != Kind::Boundary || p_.motion[i] == 0) return;
-  const WallConfig& w = cfg_.walls[p_.motion[i] - 1];
+  if (p_.kind[i] != Kind::Boundary || p_.wall[i] == 0) return;
+  const WallConfig& w = cfg_.walls[p_.wall[i] - 1];
+  if (!w.moving) return;
   const double a = std::clamp(t_from, w.start_time, w.stop_time);
   const double b = std::clamp(t_to, w.start_time, w.stop_time);
   p_.pos[i] = p_.pos0[i] + w.velocity * (b - a);

@@ -117,6 +117,9 @@ class Simulation {
   // controller where physics.target_velocity is given) and that controller's integral.
   const Vec& body_force() const { return body_force_; }
   double current_integral() const { return current_integral_; }
+  // With a named wall: per boundary particle j and fluid phase k, [j * phases + k] the force the
+  // fluid of phase k exerted on j in the last evaluation (ForceSetup::wall_force); else empty.
+  const std::vector<Vec>& wall_force() const { return wall_force_; }
   std::size_t initial_fluid() const { return initial_fluid_; }
   const Config& config() const { return cfg_; }
   Particles& particles() { return p_; }
@@ -241,6 +244,8 @@ class Simulation {
   // The force pass's maxima and pair count, one slot per thread (no per-particle arrays); the
   // particles that set the Courant and viscous bounds, for the collapsed-step diagnostic.
   std::vector<ForceTotals> force_totals_;
+  std::vector<Vec> wall_force_;
+  bool wall_loads_ = false;  // a case with a named wall
   std::size_t courant_at_ = 0, viscous_at_ = 0;
   std::vector<double>
       eta_yield_;  // numerics.yield_term = "stress_divergence": the yield part of eta

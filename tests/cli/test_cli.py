@@ -125,11 +125,12 @@ with tempfile.TemporaryDirectory() as tmp:
     check("too many escaped particles stop the run (exit 3)", code == 3 and "max_escape_fraction" in out, out)
 
     # Gauges: a point (dry in the air above the column at the start, wet once the surge arrives)
-    # and a line; an interrupted run restarted continues every gauge file without a gap, byte for
-    # byte as the straight run's (the rows' times have 17 digits: the restart keeps its rows exactly).
+    # and a line, and the tank's wall named (forces.csv); an interrupted run restarted continues
+    # every gauge file and forces.csv without a gap, byte for byte as the straight run's (the rows'
+    # times have 17 digits: the restart keeps its rows exactly).
     gauged = os.path.join(tmp, "gauged.toml")
     with open(gauged, "w") as f:
-        f.write(GOOD + '\n[[gauge]]\nname = "P_floor"\nat = [0.3, 0.01]\ninterval = 0.005\n'
+        f.write(GOOD.replace("layers = 3", 'name = "tank"\nlayers = 3') + '\n[[gauge]]\nname = "P_floor"\nat = [0.3, 0.01]\ninterval = 0.005\n'
                 '[[gauge]]\nname = "H1"\nkind = "line"\nx = 0.1\n')
     sets = ["--set", "run.end_time=0.3", "--set", "run.checkpoint_interval=0.1", "-q", "--threads", "1"]
     straight, cut = os.path.join(tmp, "g_straight"), os.path.join(tmp, "g_cut")
@@ -143,6 +144,10 @@ with tempfile.TemporaryDirectory() as tmp:
         a = open(os.path.join(straight, "gauges", g + ".csv")).read()
         b = open(os.path.join(cut, "gauges", g + ".csv")).read()
         check(f"gauge {g}: the restarted file is the straight run's, byte for byte", a == b)
+    a, b = (open(os.path.join(d, "forces.csv")).read() for d in (straight, cut))
+    check("forces.csv: the restarted file is the straight run's, byte for byte", a == b)
+    check("forces.csv: the named wall's columns", a.splitlines()[0] == "time,tank_fx,tank_fz,tank_moment",
+          a.splitlines()[0])
     rows = open(os.path.join(straight, "gauges", "P_floor.csv")).read().splitlines()
     check("P_floor: header, dry before the surge, wet after it",
           rows[0] == "time,pressure,u,w,density" and rows[1].endswith("dry,dry,dry,dry") and

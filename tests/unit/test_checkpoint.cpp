@@ -14,7 +14,7 @@ Particles sample(std::size_t n) {
   for (std::size_t i = 0; i < n; ++i)
     p.push(Vec{{0.1 * i, 0.2 + 1e-17 * i}}, Vec{{-1.0 * i, 3.0}}, 1000 + i, 0.01,
            i % 3 ? Kind::Fluid : Kind::Boundary, static_cast<std::uint8_t>(i % 2));
-  p.motion[1] = 2;
+  p.wall[1] = 2;
   p.normal[2] = Vec{{0.0, 1.0}};
   p.pos0[3] = Vec{{5.0, 6.0}};
   return p;
@@ -49,7 +49,7 @@ TEST(Checkpoint, RoundTripIsExact) {
     EXPECT_EQ(c.particles.rho[i], p.rho[i]);
     EXPECT_EQ(c.particles.kind[i], p.kind[i]);
     EXPECT_EQ(c.particles.phase[i], p.phase[i]);
-    EXPECT_EQ(c.particles.motion[i], p.motion[i]);
+    EXPECT_EQ(c.particles.wall[i], p.wall[i]);
     EXPECT_EQ(c.particles.id[i], p.id[i]);
     EXPECT_EQ(c.particles.normal[i][1], p.normal[i][1]);
     EXPECT_EQ(c.particles.pos0[i][0], p.pos0[i][0]);

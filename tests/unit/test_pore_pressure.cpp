@@ -55,7 +55,9 @@ TEST(PorePressure, DilatancyAtConstantShearRate) {
           phi_eq / (1 + (phi_eq / phi0 - 1) * std::exp(-q.k_dil * shear * phi_eq * t_end));
       const double err = std::fabs(phi - exact);
       EXPECT_LT(err, 2e-4 * 200.0 / n) << "n = " << n << ", phi0 = " << phi0;
-      if (phi0 == 0.60 && n > 200) EXPECT_LT(err, 0.6 * err_prev);  // first order
+      if (phi0 == 0.60 && n > 200) {
+        EXPECT_LT(err, 0.6 * err_prev);  // first order
+      }
       if (phi0 == 0.60) err_prev = err;
     }
   }
