@@ -8,7 +8,7 @@ or docs/ is always one that `make validate` or `make bench-full` measured.
 Results files in docs/results/: validation.json (tools/validate.py), bench.json and
 bench_full.json (bench/run_cases.py), options.json (bench/options.py), approximations.json
 (bench/approximations.py), collapse_aspect.json (tools/collapse_aspect.py), rondon.json and
-rondon_pore_pressure.json (tools/rondon.py); the peers' times in
+rondon_pore_pressure.json (tools/rondon.py), lobovsky.json (tools/lobovsky.py); the peers' times in
 bench/peers.json."""
 import json
 import os
@@ -243,6 +243,25 @@ def rondon_pore_table(ro):
     return out + f"\n\n{ratio}\n\nMeasured on {ro['measured_on']}, commit {ro['commit']}."
 
 
+def lobovsky_table(lo):
+    if not lo:
+        return "not measured yet: `tools/lobovsky.py` (the command below)"
+    rows = []
+    for r in lo["results"]:
+        g = r["gauges"]
+        p1 = g["P1"]
+        rows.append([f"{1000 * r['dx']:g} mm", f"{p1['impact']:.3f} ({100 * p1['impact_err']:+.1f} %)"]
+                    + [f"{g[k]['mae']:.3f} ({g[k]['bias']:+.3f})" for k in ("P1", "P3", "P4")]
+                    + [" / ".join(f"{g[k]['peak']:.1f}" for k in ("P1", "P3", "P4"))])
+    g = lo["results"][0]["gauges"]
+    return (table(["dx", "impact at P1, t√(g/H) (≤ 3 %)", "P1: mean \\|error\\| (mean error)", "P3", "P4",
+                   "peaks P1 / P3 / P4"], rows)
+            + f"\n\nMeasured: impact at {g['P1']['measured_impact']:.3f}; peaks "
+            + " / ".join(f"{g[k]['measured_peak']:.2f}" for k in ("P1", "P3", "P4"))
+            + f". Errors in ρgH over t√(g/H) = {lo['window'][0]:g}–{lo['window'][1]:g} (criterion ≤ 0.15). "
+            + f"Measured on {lo['measured_on']}, commit {lo['commit']}.")
+
+
 def profile_table(full, case):
     r1, r2 = find(full, case, 1), find(full, case, 2)
     if not (r1 and r2):
@@ -271,6 +290,7 @@ def generated():
     tables["collapse_aspect"] = collapse_aspect_table(load("collapse_aspect.json"))
     tables["rondon"] = rondon_table(load("rondon.json"))
     tables["rondon_pore_pressure"] = rondon_pore_table(load("rondon_pore_pressure.json"))
+    tables["lobovsky"] = lobovsky_table(load("lobovsky.json"))
     for case in ("sphysics_case1", "dsph_val2d"):
         tables[f"profile_{case}"] = profile_table(full, case)
     return tables

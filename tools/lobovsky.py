@@ -10,7 +10,8 @@ dx/2 behind the tank's faces, which stay at x = 0, 1.61 m and z = 0). compare, f
 (finest last): the impact time at P1, the first sample at which p reaches 0.2 rho g H (the same
 rule on the measured record, 2.43), against the issue's 3 %; at each gauge the mean absolute error
 over t sqrt(g/H) in [2.6, 6] (the computed record interpolated linearly at the measured times;
-dry rows read as p = 0), against 0.15; the peaks of both records."""
+dry rows read as p = 0), against 0.15, and the mean error (the bias, without the noise); the
+peaks of both records up to t sqrt(g/H) = 6."""
 import argparse
 import os
 import subprocess
@@ -74,9 +75,11 @@ def compare(a):
             if tc[-1] < WINDOW[1]:
                 sys.exit(f"{run}: the run ends at t sqrt(g/H) = {tc[-1]:.2f}, before {WINDOW[1]}")
             err = np.interp(tm[inside], tc, pc) - pm[inside]
+            cut, mcut = tc <= WINDOW[1], tm <= WINDOW[1]  # (the peaks up to the window's end)
             g = {"mae": float(np.mean(np.abs(err))), "mae_ok": bool(np.mean(np.abs(err)) <= MAE_TOL),
-                 "peak": float(pc.max()), "peak_at": float(tc[np.argmax(pc)]),
-                 "measured_peak": float(pm.max()), "measured_peak_at": float(tm[np.argmax(pm)])}
+                 "bias": float(np.mean(err)),
+                 "peak": float(pc[cut].max()), "peak_at": float(tc[cut][np.argmax(pc[cut])]),
+                 "measured_peak": float(pm[mcut].max()), "measured_peak_at": float(tm[mcut][np.argmax(pm[mcut])])}
             if name == "P1":
                 g["impact"], g["measured_impact"] = impact_time(tc, pc), impact_time(tm, pm)
                 g["impact_err"] = g["impact"] / g["measured_impact"] - 1
@@ -88,7 +91,7 @@ def compare(a):
               f"({100 * p1['impact_err']:+.1f} %, criterion 3 %: {'met' if p1['impact_ok'] else 'not met'})")
         for name, g in r["gauges"].items():
             print(f"  {name}: mean |error| over {WINDOW[0]}-{WINDOW[1]}: {g['mae']:.3f} rho g H (criterion "
-                  f"{MAE_TOL}: {'met' if g['mae_ok'] else 'not met'}); peak {g['peak']:.2f} at {g['peak_at']:.2f}, "
+                  f"{MAE_TOL}: {'met' if g['mae_ok'] else 'not met'}), mean error {g['bias']:+.3f}; peak {g['peak']:.2f} at {g['peak_at']:.2f}, "
                   f"measured {g['measured_peak']:.2f} at {g['measured_peak_at']:.2f}")
         results.append(r)
     if a.json:
