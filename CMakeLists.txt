@@ -45,6 +45,7 @@ find_package(OpenMP REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(GTest REQUIRED)
+find_package(Boost REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 if(SEDSPH_SANITIZE)
@@ -60,14 +61,15 @@ if(SEDSPH_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# The solver library: every concern in its own folder (core, physics, solver, io, analysis).
+# The solver library: every concern in its own folder (core, geometry, physics, solver, io, analysis).
 file(GLOB SEDSPH_SOURCES CONFIGURE_DEPENDS
-  src/core/*.cpp src/physics/*.cpp src/driver/*.cpp src/solver/*.cpp src/io/*.cpp src/analysis/*.cpp)
+  src/core/*.cpp src/geometry/*.cpp src/physics/*.cpp src/driver/*.cpp src/solver/*.cpp src/io/*.cpp
+  src/analysis/*.cpp)
 add_library(sedsph_lib STATIC ${SEDSPH_SOURCES})
 target_include_directories(sedsph_lib PUBLIC src)
 target_compile_definitions(sedsph_lib PUBLIC SEDSPH_VERSION="${PROJECT_VERSION}"
   SEDSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_link_libraries(sedsph_lib PUBLIC OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus)
+target_link_libraries(sedsph_lib PUBLIC OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus Boost::headers)
 
 add_executable(sedsph src/app/main.cpp)
 target_link_libraries(sedsph PRIVATE sedsph_lib CLI11::CLI11)

@@ -1,6 +1,6 @@
 # sedsph: the two commands (make run, make test) and the developer targets.
 # Debian 12 packages the project needs; `make deps` installs the missing ones (as root).
-DEB_PACKAGES := cmake g++ make libtomlplusplus-dev libcli11-dev libgtest-dev libbenchmark-dev \
+DEB_PACKAGES := cmake g++ make libtomlplusplus-dev libcli11-dev libgtest-dev libbenchmark-dev libboost-dev \
                 python3-numpy python3-matplotlib python3-meshio clang-format
 BUILD := build
 JOBS ?= $(shell nproc)

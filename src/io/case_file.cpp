@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "geometry/shapes.hpp"
 #include "io/case_keys.hpp"
 #include "io/case_reader.hpp"
 
@@ -180,30 +181,56 @@ void check_lagged_gradient(const Config& cfg, const toml::node* gradient_node,
     fail("needs implicit.picard = 0 (a re-evaluation would need the current gradient)");
 }
 
+int phase_index(Reader& r, const Config& cfg, const std::string& key, const std::string& name) {
+  const auto phase = std::find_if(cfg.phases.begin(), cfg.phases.end(),
+                                  [&](const PhaseConfig& p) { return p.name == name; });
+  if (phase == cfg.phases.end()) r.fail(r.node(key), key, "no [[phase]] is named \"" + name + "\"");
+  return static_cast<int>(phase - cfg.phases.begin());
+}
+
+// A shape's bounding box into min, max, after its own checks (a polygon that crosses itself is
+// refused by Boost.Geometry's validity test); it must lie in the domain.
+void shape_bounds(Reader& r, const Config& cfg, BlockConfig& b) {
+  const char* key = "min";
+  Box box{b.min, b.max};
+  try {
+    if (b.shape == Shape::Polygon) {
+      key = r.has("points") ? "points" : "points_file";
+      box = geometry::Polygon(b.points).bounds();
+    } else if (b.shape == Shape::Circle) {
+      key = "radius";
+      box = geometry::Disc{b.centre, b.radius}.bounds();
+    }
+  } catch (const std::invalid_argument& e) {
+    r.fail(r.node(key), key, e.what());
+  }
+  b.min = box.min;
+  b.max = box.max;
+  if (!cfg.domain.contains(b.min) || !cfg.domain.contains(b.max))
+    r.fail(r.node(key), key, "the region lies (partly) outside the [domain] box");
+}
+
 void read_blocks(Reader& root, Config& cfg, const std::string& file) {
   for (const toml::table* t : table_array(root, "fluid")) {
     Reader r(*t, "fluid", file, t);
     BlockConfig b;
     b.line = r.line();
     case_keys::read_keys(case_keys::fluid_table(), r, b, cfg);
-    const auto phase = std::find_if(cfg.phases.begin(), cfg.phases.end(),
-                                    [&](const PhaseConfig& p) { return p.name == b.phase; });
-    if (phase == cfg.phases.end())
-      r.fail(r.node("phase"), "phase", "no [[phase]] is named \"" + b.phase + "\"");
-    b.phase_index = static_cast<int>(phase - cfg.phases.begin());
-    for (int k = 0; k < kDim; ++k)
-      if (!(b.max[k] - b.min[k] >= cfg.dx))
-        r.fail(r.node("max"), "max",
-               "expected a block at least dx wide in every direction (max - min >= dx)");
-    if (!cfg.domain.contains(b.min) || !cfg.domain.contains(b.max))
-      r.fail(r.node("min"), "min", "the block lies (partly) outside the [domain] box");
+    if (!b.hole) b.phase_index = phase_index(r, cfg, "phase", b.phase);
+    if (b.shape == Shape::Box)
+      for (int k = 0; k < kDim; ++k)
+        if (!(b.max[k] - b.min[k] >= cfg.dx))
+          r.fail(r.node("max"), "max",
+                 "expected a block at least dx wide in every direction (max - min >= dx)");
+    shape_bounds(r, cfg, b);
     cfg.blocks.push_back(b);
   }
-  if (cfg.blocks.empty())
-    root.fail(nullptr, "fluid", "missing: at least one [[fluid]] block is required");
+  if (cfg.blocks.empty() && cfg.beds.empty())
+    root.fail(nullptr, "fluid", "missing: at least one [[fluid]] region (or [[bed]]) is required");
   for (std::size_t a = 0; a < cfg.blocks.size(); ++a)
     for (std::size_t b = a + 1; b < cfg.blocks.size(); ++b) {
       const auto &A = cfg.blocks[a], &B = cfg.blocks[b];
+      if (A.shape != Shape::Box || B.shape != Shape::Box || A.hole || B.hole) continue;
       bool overlap = true;
       for (int k = 0; k < kDim; ++k)
         overlap =
@@ -213,6 +240,34 @@ void read_blocks(Reader& root, Config& cfg, const std::string& file) {
                         ": key 'fluid': this block overlaps the block of line " +
                         std::to_string(A.line) + " (blocks must not share particles)");
     }
+}
+
+void read_beds(Reader& root, Config& cfg, const std::string& file) {
+  for (const toml::table* t : table_array(root, "bed")) {
+    Reader r(*t, "bed", file, t);
+    BedConfig d;
+    d.line = r.line();
+    case_keys::read_keys(case_keys::bed_table(), r, d, cfg);
+    const char* key = r.has("profile") ? "profile" : "profile_file";
+    try {
+      geometry::ProfileRegion::check(d.profile);
+    } catch (const std::invalid_argument& e) {
+      r.fail(r.node(key), key, e.what());
+    }
+    phase_index(r, cfg, "phase", d.phase);
+    if (!d.above_phase.empty()) phase_index(r, cfg, "above_phase", d.above_phase);
+    for (const Vec& p : d.profile) {
+      if (!(p[1] > d.bottom))
+        r.fail(r.node("bottom"), "bottom", "a profile point lies at or below it");
+      if (!cfg.domain.contains(p))
+        r.fail(r.node(key), key, "a profile point lies outside the [domain] box");
+    }
+    if (!(d.bottom >= cfg.domain.min[1]))
+      r.fail(r.node("bottom"), "bottom", "below the [domain] box");
+    if (!d.above_phase.empty() && !(d.level <= cfg.domain.max[1]))
+      r.fail(r.node("level"), "level", "above the [domain] box");
+    cfg.beds.push_back(d);
+  }
 }
 
 // A name that becomes a file's (gauges/NAME.csv) or a column's (forces.csv).
@@ -232,6 +287,17 @@ void read_walls(Reader& root, Config& cfg, const std::string& file) {
     w.line = r.line();
     case_keys::read_keys(case_keys::wall_table(), r, w, cfg);
     w.moving = norm(w.velocity) > 0;
+    const char* key = r.has("radius") ? "radius" : r.has("points") ? "points" : "points_file";
+    if (w.radius > 0) {
+      w.points = geometry::circle_polyline(w.centre, w.radius, w.spacing);
+      w.closed = true;
+    }
+    for (std::size_t k = 0; k + 1 < w.points.size(); ++k)
+      if (norm(w.points[k + 1] - w.points[k]) <= 0)
+        r.fail(r.node(key), key, "two consecutive points coincide");
+    for (const auto& p : w.points)
+      if (!cfg.domain.contains(p))
+        r.fail(r.node(key), key, "a wall point lies outside the [domain] box");
     if (r.node("name")) {
       if (!valid_output_name(w.name, false))
         r.fail(r.node("name"), "name", "expected 1-64 letters, digits, '_' or '-'");
@@ -299,6 +365,7 @@ Config build_config(const toml::table& top, const std::string& file) {
   check_body_force_phases(top, cfg, file);
   if (!pressure_given) resolve_pressure_gradient(cfg);
   check_lagged_gradient(cfg, gradient_node, file);
+  read_beds(root, cfg, file);
   read_blocks(root, cfg, file);
   read_walls(root, cfg, file);
   read_gauges(root, cfg, file);
@@ -309,10 +376,45 @@ Config build_config(const toml::table& top, const std::string& file) {
 
 }  // namespace
 
+std::vector<BlockConfig> Config::regions() const {
+  std::vector<BlockConfig> out;
+  auto index = [&](const std::string& name) {
+    return static_cast<int>(
+        std::find_if(phases.begin(), phases.end(), [&](auto& p) { return p.name == name; }) -
+        phases.begin());
+  };
+  for (const BedConfig& d : beds) {
+    BlockConfig b;
+    b.shape = Shape::BelowProfile;
+    b.phase = d.phase;
+    b.phase_index = index(d.phase);
+    b.points = d.profile;
+    b.limit = d.bottom;
+    b.velocity = d.velocity;
+    b.line = d.line;
+    const Box box = geometry::ProfileRegion{d.profile, true, d.bottom}.bounds();
+    b.min = box.min;
+    b.max = box.max;
+    out.push_back(b);
+    if (d.above_phase.empty()) continue;
+    b.shape = Shape::AboveProfile;
+    b.phase = d.above_phase;
+    b.phase_index = index(d.above_phase);
+    b.limit = d.level;
+    const Box above = geometry::ProfileRegion{d.profile, false, d.level}.bounds();
+    b.min = above.min;
+    b.max = above.max;
+    out.push_back(b);
+  }
+  out.insert(out.end(), blocks.begin(), blocks.end());
+  return out;
+}
+
 std::size_t estimate_particles(const Config& cfg) {
   double n = 0;
-  for (const auto& b : cfg.blocks) {
-    double cells = 1;
+  for (const auto& b : cfg.regions()) {
+    if (b.hole) continue;
+    double cells = 1;  // (a shape's bounding box: an upper bound)
     for (int k = 0; k < kDim; ++k)
       cells *= b.lattice == Lattice::Staggered
                    ? (b.max[k] - b.min[k]) / (std::sqrt(2.0) * cfg.dx) * (k == 0 ? 1 : 2) + 1

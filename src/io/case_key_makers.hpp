@@ -166,4 +166,11 @@ inline Table<S> plain(std::string name, bool required, std::string title) {
   return t;
 }
 
+template <class S>
+inline Table<S> array(std::string name, bool required, std::string title) {
+  Table<S> t = plain<S>(std::move(name), required, std::move(title));
+  t.array = true;
+  return t;
+}
+
 }  // namespace sedsph::case_keys::make

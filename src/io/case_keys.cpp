@@ -184,6 +184,7 @@ std::string markdown_tables() {
   markdown(analysis_table(), out);
   markdown(phase_table(), out);
   markdown(fluid_table(), out);
+  markdown(bed_table(), out);
   markdown(wall_table(), out);
   markdown(gauge_table(), out);
   out.pop_back();  // one newline at the end

@@ -66,6 +66,7 @@ const Table<Config>& checks_table();
 const Table<Config>& analysis_table();
 const Table<PhaseConfig>& phase_table();
 const Table<BlockConfig>& fluid_table();
+const Table<BedConfig>& bed_table();
 const Table<WallConfig>& wall_table();
 const Table<GaugeConfig>& gauge_table();
 

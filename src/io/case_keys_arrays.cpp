@@ -1,4 +1,5 @@
-// The case keys of the arrays of tables: [[phase]], [[fluid]], [[wall]].
+// The case keys of the arrays of tables [[phase]] and [[gauge]] (the geometry's:
+// case_keys_geometry.cpp).
 #include "io/case_key_makers.hpp"
 #include "io/case_keys.hpp"
 
@@ -13,14 +14,6 @@ const Names<YieldPressure> kYieldPressureNames{{"effective", YieldPressure::Minu
                                                {"total", YieldPressure::Total}};
 const Names<Friction> kFrictionNames{
     {"mohr_coulomb", Friction::MohrCoulomb}, {"mu_i", Friction::MuI}, {"mu_iv", Friction::MuIv}};
-const Names<Lattice> kLatticeNames{{"square", Lattice::Square}, {"staggered", Lattice::Staggered}};
-
-template <class S>
-Table<S> array(std::string name, bool required, std::string title) {
-  Table<S> t = plain<S>(std::move(name), required, std::move(title));
-  t.array = true;
-  return t;
-}
 
 using P = PhaseConfig;
 
@@ -124,93 +117,6 @@ const Table<PhaseConfig> kPhase = [] {
   return t;
 }();
 
-using B = BlockConfig;
-
-const Table<BlockConfig> kFluid = [] {
-  auto t = array<B>("fluid", true, " (one or more): a rectangle of particles");
-  t.keys = {
-      string<B>("phase", &B::phase, std::nullopt, "a `[[phase]]` name"),
-      vec<B>("min", &B::min, "m", std::nullopt,
-             "lower corner; particles at min + (i + ½)·dx. Blocks must lie in the domain and not "
-             "overlap"),
-      vec<B>("max", &B::max, "m", std::nullopt, "upper corner (max − min ≥ dx)"),
-      vec<B>("velocity", &B::velocity, "m/s", Vec{}, "initial velocity"),
-      choice<B>("lattice", &B::lattice, kLatticeNames, Lattice::Square,
-                "\"square\": spacing dx at the cells' centres; \"staggered\": SPHysics2D's BCC "
-                "start, rows s/2 apart from min_z + s/2 (s = √2·dx), alternately at min_x + s/2 + "
-                "i·s and min_x + i·s, up to max inclusive; the same particle density, and the "
-                "hydrostatic start weighs both interleaved columns together"),
-  };
-  return t;
-}();
-
-using W = WallConfig;
-
-const Table<WallConfig> kWall = [] {
-  auto t = array<W>("wall", false, " (zero or more): a polyline of boundary particles");
-  Key<W> points{"points",
-                "[[x, z], …]",
-                "m",
-                "**required**",
-                "",
-                "two or more [x, z] points; "
-                "the fluid is on the **left** of the direction of travel",
-                {},
-                {},
-                {},
-                {}};
-  points.read = [](W& w, Reader& r, const Config& cfg) {
-    const toml::node* pn = r.node("points");
-    if (!pn) r.fail(nullptr, "points", "missing required key (expected an array of [x, z] points)");
-    const toml::array* pa = pn->as_array();
-    if (!pa || pa->size() < 2)
-      r.fail(pn, "points", "expected an array of at least two [x, z] points");
-    for (const auto& e : *pa) w.points.push_back(r.as_vec(&e, "points"));
-    for (std::size_t k = 0; k + 1 < w.points.size(); ++k)
-      if (norm(w.points[k + 1] - w.points[k]) <= 0)
-        r.fail(pn, "points", "two consecutive points coincide");
-    for (const auto& p : w.points)
-      if (!cfg.domain.contains(p))
-        r.fail(pn, "points", "a wall point lies outside the [domain] box");
-  };
-  points.write = [](const W& w, toml::table& out) {
-    toml::array pts;
-    for (const auto& p : w.points) pts.push_back(to_array(p));
-    out.insert("points", pts);
-  };
-  // (an unnamed wall's resolved config.toml has no name key)
-  Key<W> wall_name = string<W>("name", &W::name, std::string(),
-                               "the fluid's force and moment on the wall are written to "
-                               "forces.csv (unique; letters, digits, '_', '-')");
-  wall_name.write = [](const W& w, toml::table& out) {
-    if (!w.name.empty()) out.insert("name", w.name);
-  };
-  t.keys = {
-      wall_name,
-      only_if<W>(
-          vec<W>("moment_about", &W::moment_about, "m", Vec{},
-                 "the point about which its moment is taken (anticlockwise positive, x to "
-                 "the right, z up)"),
-          [](const W& w) { return !w.name.empty(); }, "with name"),
-      points,
-      boolean<W>("closed", &W::closed, false, "join the last point to the first"),
-      integer<W>("layers", &W::layers, 1, 1, 10,
-                 "layers of particles, each one spacing further from the fluid"),
-      number<W>("spacing", &W::spacing, "m", {}, {0, 1e6, true}, "boundary particle spacing Δb",
-                {"dx", [](const W&, const Config& c) { return c.dx; }}),
-      vec<W>("velocity", &W::velocity, "m/s", Vec{}, "prescribed velocity (a gate)"),
-      number<W>("start_time", &W::start_time, "s", 0.0, {0},
-                "the wall moves with `velocity` from this time"),
-      optional_number<W>("stop_time", &W::stop_time, "s", HUGE_VAL, "∞", {0},
-                         "... until this time"),
-      boolean<W>("no_slip", &W::no_slip, true,
-                 "the wall takes part in the viscous sum (Morris et al. 1997 extrapolated "
-                 "velocity)",
-                 {"boundary.no_slip", [](const W&, const Config& c) { return c.no_slip; }}),
-  };
-  return t;
-}();
-
 }  // namespace
 
 const Table<PhaseConfig>& phase_table() { return kPhase; }
@@ -227,9 +133,8 @@ const Table<GaugeConfig> kGauge = [] {
       choice<G>("kind", &G::kind, kGaugeKindNames, GaugeKind::Point,
                 "\"point\": pressure, u, w, density, Shepard-interpolated over the fluid "
                 "neighbours (\"dry\" where their kernel sum is below min_kernel_sum); \"line\": on "
-                "the vertical "
-                "line x, the free-surface elevation and the top of each phase (the profiles' "
-                "rule)"),
+                "the vertical line x, the free-surface elevation and the top of each phase (the "
+                "profiles' rule)"),
       only_if<G>(vec<G>("at", &G::at, "m", std::nullopt, "the point (inside the [domain] box)"),
                  point, "with kind = \"point\""),
       only_if<G>(number<G>("x", &G::x, "m", std::nullopt, {-1e9, 1e9}, "the line's x"), line,
@@ -244,8 +149,6 @@ const Table<GaugeConfig> kGauge = [] {
   return t;
 }();
 
-const Table<BlockConfig>& fluid_table() { return kFluid; }
 const Table<GaugeConfig>& gauge_table() { return kGauge; }
-const Table<WallConfig>& wall_table() { return kWall; }
 
 }  // namespace sedsph::case_keys

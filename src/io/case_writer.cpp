@@ -24,6 +24,7 @@ std::string to_toml(const Config& c) {
   };
   array(phase_table(), c.phases);
   array(fluid_table(), c.blocks);
+  if (!c.beds.empty()) array(bed_table(), c.beds);
   array(wall_table(), c.walls);
   array(gauge_table(), c.gauges);
   std::ostringstream os;

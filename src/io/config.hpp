@@ -98,18 +98,41 @@ struct GaugeConfig {
   double min_kernel_sum = 0.5;  // point: "dry" below this fluid kernel sum
 };
 
+// A fluid region (`[[fluid]]`, or a side of a `[[bed]]`): a box on its own lattice (particles at
+// min + (i + 1/2) dx), or a polygon, a disc or the region below or above a bed profile on the
+// case's lattice ((i + 1/2) dx from x = z = 0). A region removes the particles of the regions
+// before it that it contains (a hole only removes them); boxes must not overlap each other.
+enum class Shape { Box, Polygon, Circle, BelowProfile, AboveProfile };
 struct BlockConfig {
+  Shape shape = Shape::Box;
+  bool hole = false;
   std::string phase;
   int phase_index = 0;
-  Vec min, max, velocity;
+  Vec min, max, velocity;   // a box's corners; another shape's bounding box (set by the reader)
+  std::vector<Vec> points;  // polygon, or the bed profile (x increasing)
+  Vec centre;               // circle
+  double radius = 0;
+  double limit = 0;  // a bed's bottom (below) or its water's level (above)
   Lattice lattice = Lattice::Square;
   int line = 0;  // source line, for diagnostics
 };
 
+// A bed (`[[bed]]`) from a profile z(x): `phase` from `bottom` up to the profile, `above_phase`
+// from the profile up to `level`; filled before the [[fluid]] regions, which override it.
+struct BedConfig {
+  std::string phase, above_phase;
+  std::vector<Vec> profile;
+  double bottom = 0, level = NAN;
+  Vec velocity;
+  int line = 0;
+};
+
 struct WallConfig {
-  std::string name;  // a named wall's loads go to forces.csv ("": none)
-  Vec moment_about;  // the point of its moment
-  std::vector<Vec> points;
+  std::string name;         // a named wall's loads go to forces.csv ("": none)
+  Vec moment_about;         // the point of its moment
+  std::vector<Vec> points;  // (a circle's, clockwise, when centre and radius are given)
+  Vec centre;
+  double radius = 0;  // > 0: a circle (closed, the fluid outside)
   int layers = 1;
   double spacing = 0;  // 0 -> dx
   Vec velocity;        // prescribed velocity of a moving wall (gate)
@@ -187,12 +210,16 @@ struct Config {
   double bed_speed_threshold = 0.2;       // m/s, motionless sediment
 
   std::vector<PhaseConfig> phases;
-  std::vector<BlockConfig> blocks;
+  std::vector<BlockConfig> blocks;  // [[fluid]]
+  std::vector<BedConfig> beds;
   std::vector<WallConfig> walls;
 
   double h() const { return h_factor * dx; }
   double support() const { return 2.0 * h(); }
   double g() const { return norm(gravity); }
+  // Every fluid region in the order they are filled: each bed's (below, then above), then the
+  // [[fluid]] regions.
+  std::vector<BlockConfig> regions() const;
 };
 
 }  // namespace sedsph

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <iterator>
+#include <memory>
 
+#include "geometry/shapes.hpp"
 #include "io/case_file.hpp"
 
 namespace sedsph {
@@ -13,7 +16,8 @@ double resolve_sound_speed(const Config& cfg) {
   double hswl = cfg.h_swl;
   if (hswl <= 0) {
     double zmin = HUGE_VAL, zmax = -HUGE_VAL;
-    for (const auto& b : cfg.blocks) {
+    for (const auto& b : cfg.regions()) {
+      if (b.hole) continue;
       zmin = std::min(zmin, b.min[1]);
       zmax = std::max(zmax, b.max[1]);
     }
@@ -28,6 +32,20 @@ double resolve_sound_speed(const Config& cfg) {
 }
 
 namespace {
+
+// The fluid particles that `inside` holds, removed (the walls are added after the fluid).
+void remove_fluid_inside(Particles& p, std::vector<double>& width,
+                         const std::function<bool(const Vec&)>& inside) {
+  std::vector<std::uint8_t> drop(p.size(), 0);
+  bool any = false;
+  for (std::size_t i = 0; i < p.size(); ++i) any |= (drop[i] = inside(p.pos[i]));
+  if (!any) return;
+  p.remove_if_flagged(drop);
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < width.size(); ++i)
+    if (!drop[i]) width[k++] = width[i];
+  width.resize(k);
+}
 
 void add_wall(Particles& p, const WallConfig& w, std::uint16_t wall, double rho_ref, int dim,
               const Config& cfg) {
@@ -193,7 +211,29 @@ Particles create_particles(const Config& cfg, const std::vector<TaitEOS>& eos) {
   const std::size_t expected = estimate_particles(cfg);
   p.reserve(expected + 16);
   std::vector<double> width;  // each fluid particle's column width (hydrostatic_densities)
-  for (const auto& b : cfg.blocks) {
+  bool shaped_before = false;
+  for (const auto& b : cfg.regions()) {
+    // A shape's point test (a box's is its own lattice's extent).
+    std::function<bool(const Vec&)> inside;
+    if (b.shape == Shape::Box) {
+      inside = [&b](const Vec& x) {
+        return x[0] > b.min[0] && x[0] < b.max[0] && x[1] > b.min[1] && x[1] < b.max[1];
+      };
+    } else if (b.shape == Shape::Polygon) {
+      inside = [poly = std::make_shared<geometry::Polygon>(b.points)](const Vec& x) {
+        return poly->contains(x);
+      };
+    } else if (b.shape == Shape::Circle) {
+      inside = [d = geometry::Disc{b.centre, b.radius}](const Vec& x) { return d.contains(x); };
+    } else {
+      inside = [r = geometry::ProfileRegion{b.points, b.shape == Shape::BelowProfile, b.limit}](
+                   const Vec& x) { return r.contains(x); };
+    }
+    // The region replaces the fluid of the regions before it where they overlap (boxes do not
+    // overlap each other: the reader checks it).
+    if (b.shape != Shape::Box || shaped_before) remove_fluid_inside(p, width, inside);
+    shaped_before |= b.shape != Shape::Box;
+    if (b.hole) continue;
     const auto& ph = cfg.phases[b.phase_index];
     const double mass = ph.rho0 * std::pow(cfg.dx, kDim);
     auto add = [&](const Vec& x, double column_width) {
@@ -201,6 +241,19 @@ Particles create_particles(const Config& cfg, const std::vector<TaitEOS>& eos) {
       width.resize(p.size(), 0.0);
       width.back() = column_width;
     };
+    if (b.shape != Shape::Box) {  // on the case's lattice, (i + 1/2) dx from the origin
+      const long i0 = std::lround(std::floor(b.min[0] / cfg.dx)) - 1,
+                 i1 = std::lround(std::ceil(b.max[0] / cfg.dx)) + 1;
+      const long k0 = std::lround(std::floor(b.min[1] / cfg.dx)) - 1,
+                 k1 = std::lround(std::ceil(b.max[1] / cfg.dx)) + 1;
+      for (long k = k0; k <= k1; ++k)
+        for (long i = i0; i <= i1; ++i) {
+          const Vec x{
+              {(static_cast<double>(i) + 0.5) * cfg.dx, (static_cast<double>(k) + 0.5) * cfg.dx}};
+          if (inside(x) && cfg.domain.contains(x)) add(x, cfg.dx);
+        }
+      continue;
+    }
     if (b.lattice == Lattice::Staggered) {  // (config.hpp: SPHysics2D's BCC start)
       const double s = std::sqrt(2.0) * cfg.dx, tol = 1e-9 * cfg.dx;
       for (int k = 0; b.min[1] + (k + 1) * 0.5 * s <= b.max[1] + tol; ++k)

@@ -60,7 +60,8 @@ void Simulation::init(bool fresh) {
   // eps(z) of the repulsive force: by default the still-water level is the top of the fluid
   // blocks and the still depth their height, as SPHysics sets them from h_SWL.
   double zmin = HUGE_VAL, zmax = -HUGE_VAL;
-  for (const auto& b : cfg_.blocks) {
+  for (const auto& b : cfg_.regions()) {
+    if (b.hole) continue;
     zmin = std::min(zmin, b.min[1]);
     zmax = std::max(zmax, b.max[1]);
   }

@@ -29,7 +29,7 @@ with tempfile.TemporaryDirectory() as tmp:
     check("--version", code == 0 and "sedsph" in out, out)
     code, out = run("--help")
     check("--help", code == 0 and "run" in out and "check" in out, out)
-    shipped = [os.path.join(CASES, c) for c in sorted(os.listdir(CASES))]
+    shipped = [os.path.join(CASES, c) for c in sorted(os.listdir(CASES)) if c.endswith(".toml")]
     shipped += [os.path.join(SRC, "bench", "cases", c) for c in sorted(os.listdir(os.path.join(SRC, "bench", "cases")))]
     for case in shipped:
         code, out = run("check", case)
