@@ -12,9 +12,7 @@ rule on the measured record, 2.43), against the issue's 3 %; at each gauge the m
 over t sqrt(g/H) in [2.6, 6] (the computed record interpolated linearly at the measured times;
 dry rows read as p = 0), against 0.15, and the mean error (the bias, without the noise); the
 peaks of both records up to t sqrt(g/H) = 6."""
-import argparse
 import os
-import subprocess
 import sys
 import tomllib
 
@@ -55,12 +53,7 @@ def impact_time(T, P):
 def run_cases(a):
     for dx in a.dx:
         e = dx / 2
-        wall = f"[[{-e},0.6],[{-e},{-e}],[{1.61 + e},{-e}],[{1.61 + e},0.6]]"
-        out = os.path.join(a.out, f"dx_{dx:g}")
-        cmd = [a.sedsph, "run", CASE, "--out", out, "--force", "--quiet", "--set", f"numerics.dx={dx}",
-               "--set", f"wall.0.points={wall}"] + (["--threads", str(a.threads)] if a.threads else [])
-        print(" ".join(cmd), flush=True)
-        subprocess.run(cmd, check=True)
+        sedsph_io.run_at_dx(a, CASE, dx, [f"wall.0.points=[[{-e},0.6],[{-e},{-e}],[{1.61 + e},{-e}],[{1.61 + e},0.6]]"])
 
 
 def compare(a):
@@ -120,17 +113,7 @@ def compare(a):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    sub = ap.add_subparsers(dest="cmd", required=True)
-    r = sub.add_parser("run")
-    r.add_argument("--sedsph", default=os.path.join(SRC, "build", "sedsph"))
-    r.add_argument("--dx", type=float, nargs="+", default=[0.01, 0.005, 0.0025])
-    r.add_argument("--out", default=os.path.join(SRC, "runs", "lobovsky"))
-    r.add_argument("--threads", type=int)
-    c = sub.add_parser("compare")
-    c.add_argument("runs", nargs="+")
-    c.add_argument("--figure")
-    c.add_argument("--json")
+    ap, c = sedsph_io.resolution_cli(__doc__, [0.01, 0.005, 0.0025], "lobovsky")
     a = ap.parse_args()
     run_cases(a) if a.cmd == "run" else compare(a)
 

@@ -57,3 +57,35 @@ def write_results(path, **fields):
     with open(path + ".tmp", "w") as f:
         json.dump({"measured_on": datetime.date.today().isoformat(), "commit": commit, **fields}, f, indent=1)
     os.replace(path + ".tmp", path)
+
+
+def resolution_cli(doc, dx, out):
+    """The command line of a tool that runs a case at several dx (`run`) and compares the runs
+    (`compare RUN ...`): the parser, and the compare subcommand's parser for its own options."""
+    import argparse
+    src = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("run")
+    r.add_argument("--sedsph", default=os.path.join(src, "build", "sedsph"))
+    r.add_argument("--dx", type=float, nargs="+", default=dx)
+    r.add_argument("--out", default=os.path.join(src, "runs", out))
+    r.add_argument("--threads", type=int)
+    c = sub.add_parser("compare")
+    c.add_argument("runs", nargs="+")
+    c.add_argument("--figure")
+    c.add_argument("--json")
+    return ap, c
+
+
+def run_at_dx(a, case, dx, sets):
+    """One run of `case` at dx into a.out/dx_<dx> with the --set values `sets` (the walls and
+    blocks that move with dx)."""
+    import subprocess
+    cmd = [a.sedsph, "run", case, "--out", os.path.join(a.out, f"dx_{dx:g}"), "--force", "--quiet",
+           "--set", f"numerics.dx={dx}"]
+    for s in sets:
+        cmd += ["--set", s]
+    cmd += ["--threads", str(a.threads)] if a.threads else []
+    print(" ".join(cmd), flush=True)
+    subprocess.run(cmd, check=True)

@@ -43,6 +43,12 @@ struct VecT {
 
 using Vec = VecT<kDim>;
 
+// v turned anticlockwise by the angle (radians) in the x-z plane
+inline Vec rotated(const Vec& v, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return {{c * v[0] - s * v[1], s * v[0] + c * v[1]}};
+}
+
 // Symmetric DxD tensor stored as its upper triangle (2D: xx, xz, zz).
 template <class S = double>
 struct SymTensorT {

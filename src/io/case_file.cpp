@@ -286,7 +286,7 @@ void read_walls(Reader& root, Config& cfg, const std::string& file) {
     WallConfig w;
     w.line = r.line();
     case_keys::read_keys(case_keys::wall_table(), r, w, cfg);
-    w.moving = norm(w.velocity) > 0;
+    w.moving = w.motion != WallMotion::Constant || norm(w.velocity) > 0;
     const char* key = r.has("radius") ? "radius" : r.has("points") ? "points" : "points_file";
     if (w.radius > 0) {
       w.points = geometry::circle_polyline(w.centre, w.radius, w.spacing);

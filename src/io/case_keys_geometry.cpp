@@ -1,6 +1,8 @@
 // The case keys of the geometry: [[fluid]] regions, [[bed]] profiles and [[wall]] polylines.
 // Points come inline or from a CSV file (a path relative to the case file, io/csv_points.hpp);
 // the resolved config.toml holds them inline.
+#include <algorithm>
+
 #include "io/case_key_makers.hpp"
 #include "io/case_keys.hpp"
 #include "io/csv_points.hpp"
@@ -12,6 +14,11 @@ using namespace make;
 namespace {
 
 const Names<Lattice> kLatticeNames{{"square", Lattice::Square}, {"staggered", Lattice::Staggered}};
+const Names<WallMotion> kMotionNames{{"constant", WallMotion::Constant},
+                                     {"piston", WallMotion::Piston},
+                                     {"flap", WallMotion::Flap},
+                                     {"gate", WallMotion::Gate},
+                                     {"series", WallMotion::Series}};
 const Names<Shape> kShapeNames{
     {"box", Shape::Box}, {"polygon", Shape::Polygon}, {"circle", Shape::Circle}};
 
@@ -157,6 +164,78 @@ const Table<WallConfig> kWall = [] {
       points_keys<W>("points", &W::points, 2,
                      "two or more [x, z] points; the fluid is on the **left** of the direction of "
                      "travel");
+  auto with_motion = [](Key<W> k, std::vector<WallMotion> m) {
+    std::string names;
+    for (WallMotion v : m)
+      for (const auto& [name, value] : kMotionNames)
+        if (value == v) names += (names.empty() ? "\"" : " or \"") + name + "\"";
+    return only_if<W>(
+        std::move(k),
+        [m](const W& w) { return std::find(m.begin(), m.end(), w.motion) != m.end(); },
+        "with motion = " + names);
+  };
+  // the piston pushes along x, the gate lifts along z, unless told otherwise
+  Key<W> direction{"direction", "[x, z]",
+                   "–",         "[1, 0] (piston), [0, 1] (gate)",
+                   "",          "the direction of the stroke or the opening",
+                   {},          {},
+                   {},          {}};
+  direction.read = [](W& w, Reader& r, const Config&) {
+    const Vec def = w.motion == WallMotion::Gate ? Vec{{0.0, 1.0}} : Vec{{1.0, 0.0}};
+    w.direction = r.vec("direction", def);
+    if (!(norm(w.direction) > 0))
+      r.fail(r.node("direction"), "direction", "expected a non-zero vector");
+    w.direction = w.direction * (1.0 / norm(w.direction));
+  };
+  direction.write = [](const W& w, toml::table& out) {
+    out.insert("direction", to_array(w.direction));
+  };
+  Key<W> motion_file{"motion_file",
+                     "string",
+                     "–",
+                     "**required**",
+                     "",
+                     "a CSV of t (s), x, z (m)[, angle (°, anticlockwise about pivot)] per row, t "
+                     "increasing, relative to the case file: the wall's displacement and turn "
+                     "(those of t = 0 being where the case file puts it), linear between rows; "
+                     "config.toml holds the rows as `motion_rows`",
+                     {},
+                     {},
+                     {},
+                     {}};
+  motion_file.read = [](W& w, Reader& r, const Config& cfg) {
+    const toml::node* n = r.node("motion_file");
+    const toml::node* inline_rows = r.node("motion_rows");  // (the resolved config.toml's)
+    std::vector<std::vector<double>> rows;
+    if (inline_rows && inline_rows->is_array()) {
+      for (const auto& e : *inline_rows->as_array()) {
+        std::vector<double> row;
+        if (const toml::array* a = e.as_array())
+          for (const auto& v : *a) row.push_back(v.value<double>().value_or(NAN));
+        if (row.size() != 4) r.fail(inline_rows, "motion_rows", "expected rows [t, x, z, angle]");
+        rows.push_back(row);
+      }
+    } else {
+      if (!n) r.fail(nullptr, "motion_file", "missing required key (expected a CSV file name)");
+      if (!n->is_string()) r.fail(n, "motion_file", "expected a file name (a string)");
+      const std::string named_by =
+          case_reading::where(n, cfg.source_file) + ": key '" + r.full("motion_file") + "'";
+      rows = read_rows_csv(path_beside(cfg.source_file, *n->value<std::string>()), named_by, 3, 4);
+      for (auto& row : rows)
+        if (row.size() == 3) row.push_back(0.0);  // (a missing angle is 0)
+    }
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      if (k > 0 && !(rows[k][0] > rows[k - 1][0]))
+        r.fail(n ? n : inline_rows, "motion_file",
+               "row " + std::to_string(k + 1) + ": the times must increase strictly");
+      w.series.push_back({rows[k][0], rows[k][1], rows[k][2], rows[k][3]});
+    }
+  };
+  motion_file.write = [](const W& w, toml::table& out) {
+    toml::array rows;
+    for (const auto& row : w.series) rows.push_back(toml::array{row[0], row[1], row[2], row[3]});
+    out.insert("motion_rows", rows);
+  };
   t.keys = {
       wall_name,
       only_if<W>(
@@ -177,11 +256,41 @@ const Table<WallConfig> kWall = [] {
                  "layers of particles, each one spacing further from the fluid"),
       number<W>("spacing", &W::spacing, "m", {}, {0, 1e6, true}, "boundary particle spacing Δb",
                 {"dx", [](const W&, const Config& c) { return c.dx; }}),
-      vec<W>("velocity", &W::velocity, "m/s", Vec{}, "prescribed velocity (a gate)"),
+      choice<W>(
+          "motion", &W::motion, kMotionNames, WallMotion::Constant,
+          "\"constant\" (velocity), \"piston\" or \"flap\" (a wave maker's sine stroke), "
+          "\"gate\" (opening with an acceleration), \"series\" (a time series of the "
+          "displacement): solver/wall_motion.hpp. The extrapolated walls' pressure leaves out "
+          "the wall's own acceleration: a wave maker runs on dynamic walls"),
+      with_motion(vec<W>("velocity", &W::velocity, "m/s", Vec{}, "prescribed velocity"),
+                  {WallMotion::Constant}),
+      with_motion(number<W>("stroke", &W::stroke, "m", std::nullopt, {0, 1e3, true},
+                            "the piston's full stroke S: displacement (S/2) sin(2π τ/period)"),
+                  {WallMotion::Piston}),
+      with_motion(number<W>("angle", &W::angle, "°", std::nullopt, {-90, 90},
+                            "the flap's amplitude A (anticlockwise): angle A sin(2π τ/period)"),
+                  {WallMotion::Flap}),
+      with_motion(number<W>("period", &W::period, "s", std::nullopt, {0, 1e6, true},
+                            "the wave maker's period"),
+                  {WallMotion::Piston, WallMotion::Flap}),
+      with_motion(number<W>("ramp_time", &W::ramp_time, "s", 0.0, {0, 1e6},
+                            "the stroke grows as (1 − cos(π τ/ramp_time))/2 over this time"),
+                  {WallMotion::Piston, WallMotion::Flap}),
+      with_motion(direction, {WallMotion::Piston, WallMotion::Gate}),
+      with_motion(number<W>("acceleration", &W::acceleration, "m/s²", std::nullopt, {0, 1e6, true},
+                            "the gate's acceleration from rest"),
+                  {WallMotion::Gate}),
+      with_motion(optional_number<W>("max_speed", &W::max_speed, "m/s", HUGE_VAL, "∞",
+                                     {0, 1e6, true}, "the gate's speed once reached"),
+                  {WallMotion::Gate}),
+      with_motion(motion_file, {WallMotion::Series}),
+      with_motion(vec<W>("pivot", &W::pivot, "m", Vec{},
+                         "the centre of the wall's rotation (it moves with the displacement)"),
+                  {WallMotion::Flap, WallMotion::Series}),
       number<W>("start_time", &W::start_time, "s", 0.0, {0},
-                "the wall moves with `velocity` from this time"),
+                "the wall moves from this time (τ = t − start_time)"),
       optional_number<W>("stop_time", &W::stop_time, "s", HUGE_VAL, "∞", {0},
-                         "... until this time"),
+                         "... until this time, and stays where it is then"),
       boolean<W>("no_slip", &W::no_slip, true,
                  "the wall takes part in the viscous sum (Morris et al. 1997 extrapolated "
                  "velocity)",

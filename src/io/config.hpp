@@ -1,6 +1,7 @@
 // The resolved configuration of a run: every option with its default already applied.
 // Options are resolved here once (STYLE.md §9); docs/CASEFILE.md documents every key.
 #pragma once
+#include <array>
 #include <limits>
 #include <string>
 #include <vector>
@@ -127,6 +128,9 @@ struct BedConfig {
   int line = 0;
 };
 
+// How a wall moves (solver/wall_motion.hpp): at a constant velocity (or not at all), as a piston
+// or a flap wave maker, as a gate opening with an acceleration, or by a time series.
+enum class WallMotion { Constant, Piston, Flap, Gate, Series };
 struct WallConfig {
   std::string name;         // a named wall's loads go to forces.csv ("": none)
   Vec moment_about;         // the point of its moment
@@ -135,7 +139,14 @@ struct WallConfig {
   double radius = 0;  // > 0: a circle (closed, the fluid outside)
   int layers = 1;
   double spacing = 0;  // 0 -> dx
-  Vec velocity;        // prescribed velocity of a moving wall (gate)
+  WallMotion motion = WallMotion::Constant;
+  Vec velocity;                                   // motion = "constant": its velocity
+  double stroke = 0, period = 0, ramp_time = 0;   // piston (full stroke) and flap
+  double angle = 0;                               // flap: amplitude (degrees, anticlockwise)
+  Vec pivot;                                      // flap, series: the centre of rotation
+  Vec direction{{1.0, 0.0}};                      // piston, gate (unit)
+  double acceleration = 0, max_speed = HUGE_VAL;  // gate
+  std::vector<std::array<double, 4>> series;      // series: t, x, z, angle (degrees)
   double start_time = 0, stop_time = std::numeric_limits<double>::infinity();
   bool moving = false;
   bool closed = false;

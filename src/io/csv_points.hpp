@@ -16,4 +16,8 @@ std::string path_beside(const std::string& case_file, const std::string& path);
 // line, and `named_by` (the case file's "FILE:LINE: key 'K'").
 std::vector<Vec> read_points_csv(const std::string& path, const std::string& named_by);
 
+// The same for rows of min_columns to max_columns numbers (a wall's motion: t, x, z[, angle]).
+std::vector<std::vector<double>> read_rows_csv(const std::string& path, const std::string& named_by,
+                                               std::size_t min_columns, std::size_t max_columns);
+
 }  // namespace sedsph

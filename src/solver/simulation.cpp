@@ -96,6 +96,14 @@ void Simulation::init(bool fresh) {
   pore_ = false;
   for (const auto& ph : phases_) pore_ |= ph.pore_pressure;
   p_.keep_pore_state(pore_);
+  // the walls moved by a law: their normals are at the law's angle of the start (or restart) time
+  wall_moves_.clear();
+  normal_theta_.assign(cfg_.walls.size(), 0.0);
+  for (std::size_t k = 0; k < cfg_.walls.size(); ++k)
+    if (cfg_.walls[k].moving && cfg_.walls[k].motion != WallMotion::Constant) {
+      wall_moves_.resize(cfg_.walls.size());
+      normal_theta_[k] = wall_motion(cfg_.walls[k], time_).theta;
+    }
   wall_loads_ = std::any_of(cfg_.walls.begin(), cfg_.walls.end(),
                             [](const WallConfig& w) { return !w.name.empty(); });
   if (fresh && pore_)  // the initial packing, and no excess pore pressure
@@ -194,17 +202,42 @@ void Simulation::rebuild_neighbours_at(const std::vector<Vec>& built_at) {
   if (cfg_.viscous_update == ViscousUpdate::Implicit && !need_gradient_) size_rows_from_list();
 }
 
-// Prescribed motion: wall particles move with their wall's velocity while it is active.
+// Prescribed motion: wall particles move with their wall's velocity while it is active, or by
+// their wall's law (solver/wall_motion.hpp), their normals turning with it.
 [[gnu::always_inline]] inline void Simulation::move_boundary(std::size_t i, double t_from,
                                                              double t_to) {
   if (p_.kind[i] != Kind::Boundary || p_.wall[i] == 0) return;
   const WallConfig& w = cfg_.walls[p_.wall[i] - 1];
   if (!w.moving) return;
-  const double a = std::clamp(t_from, w.start_time, w.stop_time);
-  const double b = std::clamp(t_to, w.start_time, w.stop_time);
-  p_.pos[i] = p_.pos0[i] + w.velocity * (b - a);
-  const bool active = t_to >= w.start_time && t_to < w.stop_time;
-  p_.vel[i] = active ? w.velocity : Vec{};
+  if (w.motion == WallMotion::Constant) {
+    const double a = std::clamp(t_from, w.start_time, w.stop_time);
+    const double b = std::clamp(t_to, w.start_time, w.stop_time);
+    p_.pos[i] = p_.pos0[i] + w.velocity * (b - a);
+    const bool active = t_to >= w.start_time && t_to < w.stop_time;
+    p_.vel[i] = active ? w.velocity : Vec{};
+    return;
+  }
+  const WallMove& m = wall_moves_[p_.wall[i] - 1];
+  const Vec r = rotated(p_.pos0[i] - (w.pivot + m.from.d), m.to.theta - m.from.theta);
+  p_.pos[i] = w.pivot + m.to.d + r;
+  p_.vel[i] = m.to.d_dot + Vec{{-r[1], r[0]}} * m.to.theta_dot;
+  if (m.turn != 0 && p_.wall_geometry) p_.normal[i] = rotated(p_.normal[i], m.turn);
+}
+
+void Simulation::plan_walls(double t_from, double t_to) {
+  if (wall_moves_.empty()) return;
+  for (std::size_t k = 0; k < cfg_.walls.size(); ++k) {
+    const WallConfig& w = cfg_.walls[k];
+    if (!w.moving || w.motion == WallMotion::Constant) continue;
+    WallMove& m = wall_moves_[k];
+    m.from = wall_motion(w, t_from);
+    m.to = wall_motion(w, t_to);
+    const Vec d0 = wall_motion(w, 0.0).d;  // (the case file places the wall as at t = 0)
+    m.from.d -= d0;
+    m.to.d -= d0;
+    m.turn = m.to.theta - normal_theta_[k];
+    normal_theta_[k] = m.to.theta;
+  }
 }
 
 // (the per-particle updates and checks inline: they run in update_and_check's loop)
@@ -320,6 +353,7 @@ double Simulation::step() {
   };
   // The half-step velocities get their viscous part too (with the start-of-step viscosities), so
   // that the half-step shear rates, and the viscosities from them, are those of a viscous flow.
+  plan_walls(t0, t0 + 0.5 * dt);
   stages(
       start, predict, [&] { implicit_viscosity(0.5 * dt, 0); }, false);
   compute_rates();
@@ -348,6 +382,7 @@ double Simulation::step() {
   ++steps_;
   // The laminar term taken implicitly over the whole step, at the half-step configuration, with
   // implicit.picard re-evaluations of the viscosities from the solved velocities.
+  plan_walls(t0, t0 + dt);
   stages(
       kick, correct, [&] { implicit_viscosity(dt, cfg_.implicit.picard); }, true);
   if (pore_) pore_pressure_step(dt);

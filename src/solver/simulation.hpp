@@ -14,6 +14,7 @@
 #include "physics/sps.hpp"
 #include "solver/pair_physics.hpp"
 #include "solver/time_step.hpp"
+#include "solver/wall_motion.hpp"
 
 namespace sedsph {
 
@@ -157,7 +158,16 @@ class Simulation {
   bool bad_state(std::size_t i) const;
   void validate_state() const;
   [[noreturn]] void report_bad_state(std::size_t i) const;
+  // A wall particle moved to t_to from its place at t_from (pos0): a constant velocity as
+  // before, the other motions by the rigid transform planned for the update (plan_walls).
   void move_boundary(std::size_t i, double t_from, double t_to);
+  void plan_walls(double t_from, double t_to);
+  struct WallMove {
+    RigidState from, to;
+    double turn = 0;  // the rotation the normals still need to reach `to`
+  };
+  std::vector<WallMove> wall_moves_;  // per [[wall]]
+  std::vector<double> normal_theta_;  // the angle each wall's normals are at
   // Fluid particles outside the domain: removed and counted (checks.max_escape_fraction).
   bool escapes(std::size_t i) const;
   void remove_flagged_escapes(std::size_t count);

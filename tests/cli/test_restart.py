@@ -151,8 +151,13 @@ with tempfile.TemporaryDirectory() as tmp:
           "--set", "fluid.1.min=[0.062,0.002]", "--set", "fluid.1.max=[0.248,0.05]",
           "--set", "fluid.2.min=[0.002,0.05]", "--set", "fluid.2.max=[0.248,0.082]", "--set", "run.end_time=0.2",
           "--set", "run.output_interval=0.05", "--set", "run.checkpoint_interval=0.1"]
+    # (the piston wave maker at dx = 0.02 m: a wall moved by a law)
+    wm = ["--set", "numerics.dx=0.02", "--set", "wall.0.points=[[-0.01,0.6],[-0.01,0.01]]",
+          "--set", "wall.1.points=[[-0.1,-0.01],[5.01,-0.01],[5.01,0.6]]", "--set", "run.end_time=0.4",
+          "--set", "run.output_interval=0.1", "--set", "run.checkpoint_interval=0.2"]
     for label, case, sets, step, threads in (
             ("Koshizuka-Oka", "dambreak_koshizuka.toml", ko_sets, 333, 1),
+            ("piston wave maker", "wavemaker_piston.toml", wm, 777, 1),
             ("granular collapse", "granular_collapse.toml", gc, 1777, 1),
             ("Spinewine dx = 0.02", "spinewine_dambreak.toml", sw, 77, 1),
             ("Rondon loose, pore pressure", "rondon_loose_pore_pressure.toml", rp, 1505, 1),

@@ -1,0 +1,127 @@
+#!/usr/bin/python3
+"""A piston wave maker's waves against linear wave-maker theory (Biesel's transfer function).
+
+  wavemaker.py run --sedsph BIN [--dx 0.02 0.01 0.005] [--out DIR] [--threads N]
+  wavemaker.py compare RUN [RUN ...] [--from T0] [--to T1] [--figure PNG] [--json OUT]
+
+run: cases/wavemaker_piston.toml at each dx into DIR/dx_<dx> (the paddle's and the floor's
+particle lines moved to dx/2 behind the water). compare: the paddle's stroke S, period T and the
+depth h from the run's config.toml; k from the dispersion relation w^2 = g k tanh(k h); the
+theory's height H = S 2 (cosh 2kh - 1) / (sinh 2kh + 2kh); at each line gauge (gauges/G*.csv,
+the free-surface elevation) the mean height of the zero-upcrossing waves whose crest and trough
+both lie in [T0, T1] (default 4 to 6.5 s: after the wave train's front has passed the gauges,
+before the far wall's reflection returns), against the issue's 5 %."""
+import glob
+import math
+import os
+import sys
+import tomllib
+
+import numpy as np
+
+SRC = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(SRC, "tools"))
+import sedsph_io  # noqa: E402
+
+CASE = os.path.join(SRC, "cases", "wavemaker_piston.toml")
+G = 9.81
+TOL = 0.05
+
+
+def wavenumber(omega, h):
+    k = omega ** 2 / G  # deep water, then Newton on w^2 - g k tanh(k h)
+    for _ in range(50):
+        f = G * k * math.tanh(k * h) - omega ** 2
+        df = G * math.tanh(k * h) + G * k * h / math.cosh(k * h) ** 2
+        k -= f / df
+    return k
+
+
+def biesel_height(stroke, period, depth):
+    k = wavenumber(2 * math.pi / period, depth)
+    kh2 = 2 * k * depth
+    return stroke * 2 * (math.cosh(kh2) - 1) / (math.sinh(kh2) + kh2), k
+
+
+def wave_heights(t, eta, t0, t1):
+    """Zero-upcrossing heights of the waves lying within [t0, t1]."""
+    sel = (t >= t0) & (t <= t1)
+    t, eta = t[sel], eta[sel] - np.mean(eta[sel])
+    up = np.where((eta[:-1] < 0) & (eta[1:] >= 0))[0]
+    return [float(eta[a:b + 1].max() - eta[a:b + 1].min()) for a, b in zip(up[:-1], up[1:])]
+
+
+def run_cases(a):
+    for dx in a.dx:
+        e = dx / 2
+        sedsph_io.run_at_dx(a, CASE, dx, [f"wall.0.points=[[{-e},0.6],[{-e},{e}]]",
+                                          f"wall.1.points=[[-0.1,{-e}],[{5.0 + e},{-e}],[{5.0 + e},0.6]]"])
+
+
+def compare(a):
+    results, curves = [], []
+    for run in a.runs:
+        cfg = tomllib.load(open(os.path.join(run, "config.toml"), "rb"))
+        paddle = next(w for w in cfg["wall"] if w.get("motion") == "piston")
+        depth = max(f["max"][1] for f in cfg["fluid"]) - min(f["min"][1] for f in cfg["fluid"])
+        H, k = biesel_height(paddle["stroke"], paddle["period"], depth)
+        r = {"run": run, "dx": cfg["numerics"]["dx"], "theory_height_m": H, "kh": k * depth,
+             "wavelength_m": 2 * math.pi / k, "gauges": []}
+        for path in sorted(glob.glob(os.path.join(run, "gauges", "G*.csv"))):
+            name = os.path.basename(path)[:-4]
+            head = open(path).readline().strip().split(",")
+            d = np.genfromtxt(path, delimiter=",", skip_header=1, missing_values="dry", filling_values=np.nan)
+            t, eta = d[:, 0], d[:, head.index("elevation")]
+            ok = np.isfinite(eta)
+            hs = wave_heights(t[ok], eta[ok], a.t0, a.t1)
+            x = next(g["x"] for g in cfg["gauge"] if g["name"] == name)
+            if not hs:
+                sys.exit(f"{path}: no whole wave within {a.t0}-{a.t1} s")
+            Hm = float(np.mean(hs))
+            r["gauges"].append({"name": name, "x": x, "waves": len(hs), "height_m": Hm,
+                                "spread_m": float(np.std(hs)), "error": Hm / H - 1,
+                                "met": bool(abs(Hm / H - 1) <= TOL)})
+            curves.append((r["dx"], name, t, eta))
+        print(f"dx = {r['dx']:g} m: Biesel H = {H * 1000:.1f} mm (S = {paddle['stroke'] * 1000:g} mm, "
+              f"T = {paddle['period']:g} s, h = {depth:g} m, kh = {k * depth:.3f}, L = {2 * math.pi / k:.2f} m)")
+        for g in r["gauges"]:
+            print(f"  {g['name']} at x = {g['x']:g} m: {g['waves']} waves, H = {g['height_m'] * 1000:.1f} mm "
+                  f"(± {g['spread_m'] * 1000:.1f}), {100 * g['error']:+.1f} % (criterion 5 %: "
+                  f"{'met' if g['met'] else 'not met'})")
+        results.append(r)
+    if a.json:
+        sedsph_io.write_results(a.json, window_s=[a.t0, a.t1], results=results)
+    if a.figure:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        names = sorted({c[1] for c in curves})
+        fig, axes = plt.subplots(len(names), 1, figsize=(8, 2.3 * len(names)), sharex=True)
+        for ax, name in zip(np.atleast_1d(axes), names):
+            for dx, n, t, eta in curves:
+                if n == name:
+                    ax.plot(t, 1000 * (eta - np.nanmean(eta[(t >= a.t0) & (t <= a.t1)])), lw=0.8,
+                            label=f"sedsph, dx = {1000 * dx:g} mm")
+            H = results[-1]["theory_height_m"]
+            for s in (1, -1):
+                ax.axhline(s * 500 * H, color="k", ls="--", lw=0.6)
+            ax.axvspan(a.t0, a.t1, color="0.93", zorder=0)
+            ax.set_ylabel(f"{name}: η (mm)")
+        np.atleast_1d(axes)[0].legend(fontsize=7, loc="lower right")
+        np.atleast_1d(axes)[-1].set_xlabel("t (s)")
+        fig.suptitle("Piston wave maker: the surface at the gauges (dashed: ± H/2 of Biesel's theory)")
+        fig.tight_layout()
+        fig.savefig(a.figure, dpi=110)
+        print(f"figure: {a.figure}")
+
+
+def main():
+    ap, c = sedsph_io.resolution_cli(__doc__, [0.02, 0.01, 0.005], "wavemaker")
+    c.add_argument("--from", dest="t0", type=float, default=4.0)
+    c.add_argument("--to", dest="t1", type=float, default=6.5)
+    a = ap.parse_args()
+    run_cases(a) if a.cmd == "run" else compare(a)
+
+
+if __name__ == "__main__":
+    main()
