@@ -8,8 +8,8 @@ or docs/ is always one that `make validate` or `make bench-full` measured.
 Results files in docs/results/: validation.json (tools/validate.py), bench.json and
 bench_full.json (bench/run_cases.py), options.json (bench/options.py), approximations.json
 (bench/approximations.py), collapse_aspect.json (tools/collapse_aspect.py), rondon.json and
-rondon_pore_pressure.json (tools/rondon.py), lobovsky.json (tools/lobovsky.py); the peers' times in
-bench/peers.json."""
+rondon_pore_pressure.json (tools/rondon.py), lobovsky.json (tools/lobovsky.py), wavemaker.json
+(tools/wavemaker.py); the peers' times in bench/peers.json."""
 import json
 import os
 import re
@@ -262,6 +262,19 @@ def lobovsky_table(lo):
             + f"Measured on {lo['measured_on']}, commit {lo['commit']}.")
 
 
+def wavemaker_table(wm):
+    if not wm:
+        return "not measured yet: `tools/wavemaker.py` (the command below)"
+    names = [g["name"] for g in wm["results"][0]["gauges"]]
+    rows = [[f"{1000 * r['dx']:g} mm"] + [f"{1000 * g['height_m']:.1f} mm ({100 * g['error']:+.1f} %, {g['waves']} wave{'s' if g['waves'] != 1 else ''})"
+                                         for g in r["gauges"]] for r in wm["results"]]
+    r = wm["results"][-1]
+    return (table(["dx"] + [f"{g['name']}, x = {g['x']:g} m" for g in r["gauges"]], rows)
+            + f"\n\nBiesel: H = {1000 * r['theory_height_m']:.1f} mm (kh = {r['kh']:.3f}, L = {r['wavelength_m']:.2f} m); "
+            + f"waves within t = {wm['window_s'][0]:g}–{wm['window_s'][1]:g} s; criterion 5 %. "
+            + f"Measured on {wm['measured_on']}, commit {wm['commit']}.")
+
+
 def profile_table(full, case):
     r1, r2 = find(full, case, 1), find(full, case, 2)
     if not (r1 and r2):
@@ -291,6 +304,7 @@ def generated():
     tables["rondon"] = rondon_table(load("rondon.json"))
     tables["rondon_pore_pressure"] = rondon_pore_table(load("rondon_pore_pressure.json"))
     tables["lobovsky"] = lobovsky_table(load("lobovsky.json"))
+    tables["wavemaker"] = wavemaker_table(load("wavemaker.json"))
     for case in ("sphysics_case1", "dsph_val2d"):
         tables[f"profile_{case}"] = profile_table(full, case)
     return tables

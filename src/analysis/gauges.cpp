@@ -1,10 +1,10 @@
 #include "analysis/gauges.hpp"
 
+#include <array>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
 
-#include "analysis/observables.hpp"
 #include "core/kernel.hpp"
 
 namespace sedsph {
@@ -42,6 +42,46 @@ bool interpolate_point(const Simulation& sim, const Vec& at, PointValues& v, dou
   return true;
 }
 
+double surface_on_line(const Simulation& sim, double x, int phase) {
+  const Particles& p = sim.particles();
+  const Config& c = sim.config();
+  double top = NAN;
+  with_kernel(c.kernel, c.h(), [&](const auto& kernel) {
+    const double reach = kernel.support();
+    // the particles within a support of the line, once (x distance, z, volume)
+    std::vector<std::array<double, 3>> near;
+    double zmax = -HUGE_VAL;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (!p.is_fluid(i) || (phase >= 0 && p.phase[i] != phase)) continue;
+      const double dx = p.pos[i][0] - x;
+      if (std::fabs(dx) >= reach) continue;
+      near.push_back({dx, p.pos[i][kDim - 1], p.mass[i] / p.rho[i]});
+      zmax = std::max(zmax, p.pos[i][kDim - 1]);
+    }
+    if (near.empty()) return;
+    auto sum = [&](double z) {
+      double s = 0;
+      for (const auto& [dx, zj, v] : near) {
+        const double r2 = dx * dx + (zj - z) * (zj - z);
+        if (r2 < reach * reach) s += v * kernel.W(std::sqrt(r2));
+      }
+      return s;
+    };
+    // down from above the highest particle in steps of dx/8 to the first kernel sum of 1/2
+    const double dz = c.dx / 8;
+    double z = zmax + reach, above = sum(z);
+    for (; z > zmax - 4 * reach; z -= dz) {
+      const double here = sum(z - dz);
+      if (here >= 0.5) {  // the crossing, linear between the two samples
+        top = z - dz * (0.5 - above) / (here - above);
+        return;
+      }
+      above = here;
+    }
+  });
+  return top;
+}
+
 std::string gauge_row(const Simulation& sim, const GaugeConfig& g) {
   std::ostringstream r;
   r << std::setprecision(17) << sim.time() << std::setprecision(10);
@@ -53,20 +93,15 @@ std::string gauge_row(const Simulation& sim, const GaugeConfig& g) {
       r << ",dry,dry,dry,dry";
     return r.str() + "\n";
   }
-  const auto counts = fluid_neighbour_counts(sim);
-  auto top_at = [&](const ParticleFilter& f) {
-    const Profile prof = surface_profile(sim, f, counts);
-    const double k = std::floor((g.x - prof.x0) / prof.bin);
-    if (k < 0 || k >= static_cast<double>(prof.top.size())) return std::string("dry");
-    const double z = prof.top[static_cast<std::size_t>(k)];
+  auto top = [&](int phase) {
+    const double z = surface_on_line(sim, g.x, phase);
     if (!std::isfinite(z)) return std::string("dry");
     std::ostringstream s;
     s << std::setprecision(10) << z;
     return s.str();
   };
-  r << "," << top_at(any_fluid());
-  for (std::size_t k = 0; k < sim.config().phases.size(); ++k)
-    r << "," << top_at(phase_is(static_cast<int>(k)));
+  r << "," << top(-1);
+  for (std::size_t k = 0; k < sim.config().phases.size(); ++k) r << "," << top(static_cast<int>(k));
   return r.str() + "\n";
 }
 

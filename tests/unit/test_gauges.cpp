@@ -43,3 +43,17 @@ TEST(Gauges, PointInterpolatesTheHydrostaticStart) {
   EXPECT_FALSE(interpolate_point(sim, Vec{{0.5, 0.6}}, v));  // in the air above the water
   EXPECT_LT(v.kernel_sum, 0.5);
 }
+
+// A line gauge's surface: where the fluid's kernel sum falls to 1/2 on the line, within dx/2 of
+// the water's face (the top row + dx/2) in the hydrostatic start; none beyond the tank's walls.
+TEST(Gauges, LineFindsTheStillSurface) {
+  const Config cfg = load_case(std::string(SEDSPH_CASES_DIR) + "/hydrostatic_tank.toml");
+  Simulation sim(cfg);
+  for (double x : {0.2, 0.5, 0.777}) {
+    const double z = surface_on_line(sim, x, -1);
+    std::printf("x = %g: surface at %.5f m (the face 0.505 m)\n", x, z);
+    EXPECT_NEAR(z, 0.505, 0.5 * cfg.dx) << "x = " << x;
+    EXPECT_EQ(z, surface_on_line(sim, x, 0));  // (its one phase)
+  }
+  EXPECT_TRUE(std::isnan(surface_on_line(sim, 1.09, -1)));
+}
