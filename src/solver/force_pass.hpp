@@ -437,7 +437,7 @@ struct ForcePass {
     wall_terms(w, a, l);
     wall_force[j * n_phases + p.phase[i]] -= (a.a - before) * p.mass[i];
   }
-  void wall_terms(const WallPair& w, Acc& a, Local& l) const {
+  [[gnu::always_inline]] void wall_terms(const WallPair& w, Acc& a, Local& l) const {
     switch (boundary) {
       case BoundaryMethod::Repulsive:
         return fold_wall(w, a, l, RepulsiveWallTerms{});
