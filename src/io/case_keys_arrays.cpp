@@ -130,11 +130,12 @@ const Table<GaugeConfig> kGauge = [] {
   t.keys = {
       string<G>("name", &G::name, std::nullopt,
                 "unique; letters, digits, '_', '-', '.': the file gauges/NAME.csv"),
-      choice<G>("kind", &G::kind, kGaugeKindNames, GaugeKind::Point,
-                "\"point\": pressure, u, w, density, Shepard-interpolated over the fluid "
-                "neighbours (\"dry\" where their kernel sum is below min_kernel_sum); \"line\": on "
-                "the vertical line x, the free-surface elevation and the top of each phase: the highest "
-                "z where the kernel sum of the fluid (of the phase) reaches ½"),
+      choice<G>(
+          "kind", &G::kind, kGaugeKindNames, GaugeKind::Point,
+          "\"point\": pressure, u, w, density, Shepard-interpolated over the fluid "
+          "neighbours (\"dry\" where their kernel sum is below min_kernel_sum); \"line\": on "
+          "the vertical line x, the free-surface elevation and the top of each phase: the highest "
+          "z where the kernel sum of the fluid (of the phase) reaches ½"),
       only_if<G>(vec<G>("at", &G::at, "m", std::nullopt, "the point (inside the [domain] box)"),
                  point, "with kind = \"point\""),
       only_if<G>(number<G>("x", &G::x, "m", std::nullopt, {-1e9, 1e9}, "the line's x"), line,
