@@ -21,6 +21,12 @@ const std::string kDir =
     (std::filesystem::temp_directory_path() / ("sedsph_geometry_" + std::to_string(::getpid())))
         .string();
 
+// (the files the tests write, removed once they have run)
+struct RemoveFiles : ::testing::Environment {
+  void TearDown() override { std::filesystem::remove_all(kDir); }
+};
+const auto* const kRemoveFiles = ::testing::AddGlobalTestEnvironment(new RemoveFiles);
+
 void write(const std::string& name, const std::string& text) {
   std::filesystem::create_directories(kDir);
   std::ofstream(kDir + "/" + name) << text;
