@@ -133,6 +133,14 @@ void read_phases(Reader& root, Config& cfg, const std::string& file) {
     }
 }
 
+// The index of the [[phase]] named `name` (given by `key`), or a case error.
+int phase_index(Reader& r, const Config& cfg, const std::string& key, const std::string& name) {
+  const auto phase = std::find_if(cfg.phases.begin(), cfg.phases.end(),
+                                  [&](const PhaseConfig& p) { return p.name == name; });
+  if (phase == cfg.phases.end()) r.fail(r.node(key), key, "no [[phase]] is named \"" + name + "\"");
+  return static_cast<int>(phase - cfg.phases.begin());
+}
+
 // physics.body_force_phases names phases of the case, each once.
 void check_body_force_phases(const toml::table& top, const Config& cfg, const std::string& file) {
   const toml::table* t = top["physics"].as_table();
@@ -140,11 +148,7 @@ void check_body_force_phases(const toml::table& top, const Config& cfg, const st
   Reader r(*t, "physics", file, t);
   std::set<std::string> seen;
   for (const auto& name : cfg.body_force_phases) {
-    bool known = false;
-    for (const auto& p : cfg.phases) known |= p.name == name;
-    if (!known)
-      r.fail(r.node("body_force_phases"), "body_force_phases",
-             "no [[phase]] is named \"" + name + "\"");
+    phase_index(r, cfg, "body_force_phases", name);
     if (!seen.insert(name).second)
       r.fail(r.node("body_force_phases"), "body_force_phases",
              "phase \"" + name + "\" is listed twice");
@@ -179,13 +183,6 @@ void check_lagged_gradient(const Config& cfg, const toml::node* gradient_node,
     fail("needs numerics.yield_term = \"pair_viscosity\"");
   if (cfg.viscous_update == ViscousUpdate::Implicit && cfg.implicit.picard > 0)
     fail("needs implicit.picard = 0 (a re-evaluation would need the current gradient)");
-}
-
-int phase_index(Reader& r, const Config& cfg, const std::string& key, const std::string& name) {
-  const auto phase = std::find_if(cfg.phases.begin(), cfg.phases.end(),
-                                  [&](const PhaseConfig& p) { return p.name == name; });
-  if (phase == cfg.phases.end()) r.fail(r.node(key), key, "no [[phase]] is named \"" + name + "\"");
-  return static_cast<int>(phase - cfg.phases.begin());
 }
 
 // A shape's bounding box into min, max, after its own checks (a polygon that crosses itself is
@@ -254,8 +251,8 @@ void read_beds(Reader& root, Config& cfg, const std::string& file) {
     } catch (const std::invalid_argument& e) {
       r.fail(r.node(key), key, e.what());
     }
-    phase_index(r, cfg, "phase", d.phase);
-    if (!d.above_phase.empty()) phase_index(r, cfg, "above_phase", d.above_phase);
+    d.phase_index = phase_index(r, cfg, "phase", d.phase);
+    if (!d.above_phase.empty()) d.above_index = phase_index(r, cfg, "above_phase", d.above_phase);
     for (const Vec& p : d.profile) {
       if (!(p[1] > d.bottom))
         r.fail(r.node("bottom"), "bottom", "a profile point lies at or below it");
@@ -378,16 +375,11 @@ Config build_config(const toml::table& top, const std::string& file) {
 
 std::vector<BlockConfig> Config::regions() const {
   std::vector<BlockConfig> out;
-  auto index = [&](const std::string& name) {
-    return static_cast<int>(
-        std::find_if(phases.begin(), phases.end(), [&](auto& p) { return p.name == name; }) -
-        phases.begin());
-  };
   for (const BedConfig& d : beds) {
     BlockConfig b;
     b.shape = Shape::BelowProfile;
     b.phase = d.phase;
-    b.phase_index = index(d.phase);
+    b.phase_index = d.phase_index;
     b.points = d.profile;
     b.limit = d.bottom;
     b.velocity = d.velocity;
@@ -399,7 +391,7 @@ std::vector<BlockConfig> Config::regions() const {
     if (d.above_phase.empty()) continue;
     b.shape = Shape::AboveProfile;
     b.phase = d.above_phase;
-    b.phase_index = index(d.above_phase);
+    b.phase_index = d.above_index;
     b.limit = d.level;
     const Box above = geometry::ProfileRegion{d.profile, false, d.level}.bounds();
     b.min = above.min;

@@ -122,6 +122,7 @@ struct BlockConfig {
 // from the profile up to `level`; filled before the [[fluid]] regions, which override it.
 struct BedConfig {
   std::string phase, above_phase;
+  int phase_index = 0, above_index = 0;  // (set by the reader)
   std::vector<Vec> profile;
   double bottom = 0, level = NAN;
   Vec velocity;

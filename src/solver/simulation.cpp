@@ -102,6 +102,7 @@ void Simulation::init(bool fresh) {
   for (std::size_t k = 0; k < cfg_.walls.size(); ++k)
     if (cfg_.walls[k].moving && cfg_.walls[k].motion != WallMotion::Constant) {
       wall_moves_.resize(cfg_.walls.size());
+      wall_moves_[k].origin = wall_motion(cfg_.walls[k], 0.0).d;
       normal_theta_[k] = wall_motion(cfg_.walls[k], time_).theta;
     }
   wall_loads_ = std::any_of(cfg_.walls.begin(), cfg_.walls.end(),
@@ -232,9 +233,8 @@ void Simulation::plan_walls(double t_from, double t_to) {
     WallMove& m = wall_moves_[k];
     m.from = wall_motion(w, t_from);
     m.to = wall_motion(w, t_to);
-    const Vec d0 = wall_motion(w, 0.0).d;  // (the case file places the wall as at t = 0)
-    m.from.d -= d0;
-    m.to.d -= d0;
+    m.from.d -= m.origin;
+    m.to.d -= m.origin;
     m.turn = m.to.theta - normal_theta_[k];
     normal_theta_[k] = m.to.theta;
   }

@@ -163,6 +163,7 @@ class Simulation {
   void move_boundary(std::size_t i, double t_from, double t_to);
   void plan_walls(double t_from, double t_to);
   struct WallMove {
+    Vec origin;  // the law's displacement at t = 0 (where the case file places the wall)
     RigidState from, to;
     double turn = 0;  // the rotation the normals still need to reach `to`
   };
