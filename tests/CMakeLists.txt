@@ -33,7 +33,7 @@ add_test(NAME restart_and_signals COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURC
 add_test(NAME validation_collapse_case COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_collapse_case.py
          $<TARGET_FILE:sedsph> ${CMAKE_SOURCE_DIR})
 # A current held at a target mean velocity by the body force's controller: the Poiseuille channel
-# against its exact profile, and its restart (about 15 s).
+# against its exact profile, and its restart; the channel over a fixed bed (about 30 s).
 add_test(NAME validation_current COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_current.py
          $<TARGET_FILE:sedsph> ${CMAKE_SOURCE_DIR})
 # Rondon's two columns with the pore-pressure feedback, dx = 0.004 m to 1.5 s: the dense/loose

@@ -112,7 +112,10 @@ const Table<PhaseConfig> kPhase = [] {
       h(choice<P>("yield_pressure", &P::yield_pressure, kYieldPressureNames,
                   YieldPressure::MinusBackground,
                   "p' in the yield stress: \"effective\" (P − P_background) or \"total\" (P)")),
-      h(boolean<P>("frozen", &P::frozen, false, "rigid phase (fixed-bed limit)")),
+      h(boolean<P>(
+          "frozen", &P::frozen, false,
+          "rigid phase (the fixed-bed limit): its particles never move, and the water sees "
+          "them as a no-slip wall")),
   };
   return t;
 }();

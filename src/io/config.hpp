@@ -78,7 +78,7 @@ struct PhaseConfig {
   double shear_rate_min = 1e-6;                                      // 1/s, floor on |gamma_dot|
   double eta_max = 1e30;                                             // Pa s, viscosity cap
   YieldPressure yield_pressure = YieldPressure::MinusBackground;
-  bool frozen = false;  // rigid phase (fixed-bed limit)
+  bool frozen = false;  // rigid phase (fixed-bed limit; no-slip for the water)
   bool is_sediment() const { return rheology == Rheology::HBP; }
 };
 

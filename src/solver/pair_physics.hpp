@@ -60,7 +60,9 @@ inline std::vector<PhaseData> phase_data(const Config& cfg) {
 // Kinematic pair viscosity between fluid particles i and j (MODEL.md §6): water-water the mean
 // of the phases' nu; sediment-sediment the harmonic mean of the effective viscosities over the
 // mean density (P-19); water-sediment Owen's mixture viscosity at the pair's mean concentration
-// (P-20, P-21). Symmetric in i and j.
+// (P-20, P-21), except against a frozen (rigid) bed, a no-slip boundary: there the water's own
+// stress against a particle at rest, m_j 4 nu_ij/(rho_i + rho_j) = 2 nu_w m_j/rho_j as a wall
+// particle's (DECISIONS.md, "fixed bed no-slip"). Symmetric in i and j.
 [[gnu::always_inline]] inline double sediment_pair_viscosity(const Particles& p, std::size_t i,
                                                              std::size_t j) {
   return rheology::harmonic_mean(p.eta[i], p.eta[j]) / (0.5 * (p.rho[i] + p.rho[j]));
@@ -74,6 +76,10 @@ inline std::vector<PhaseData> phase_data(const Config& cfg) {
   if (!pi.sediment && !pj.sediment) return 0.5 * (pi.nu + pj.nu);
   const PhaseData& w = pi.sediment ? pj : pi;
   const PhaseData& s = pi.sediment ? pi : pj;
+  if (s.frozen) {
+    const std::size_t b = pi.sediment ? i : j;
+    return w.nu * 0.5 * (p.rho[i] + p.rho[j]) / p.rho[b];
+  }
   return rheology::owen_mixture_nu(w.nu, 0.5 * (conc[i] + conc[j]), s.rho0, w.rho0);
 }
 [[gnu::always_inline]] inline double pair_viscosity(const std::vector<PhaseData>& phases,

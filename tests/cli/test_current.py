@@ -6,7 +6,10 @@ viscous times, thirty controller times): the particles' mean x velocity within 1
 the profile within 2 % of its peak of the exact one for the controller's force F,
 u = F z (H - z)/(2 nu); F within 2 % of the force whose exact profile has that mean over the
 particles' rows. A run stopped at 1.5 s and restarted ends bit for bit as the straight one (the
-controller's state is checkpointed). Usage: test_current.py SEDSPH SRC_DIR"""
+controller's state is checkpointed). The same channel over a fixed bed
+(cases/channel_over_fixed_bed.toml: six rows of frozen sand for the bottom plate, the force on the
+water only) at 3 s: the profile within 2 % of its peak of the exact one with the bed's top row as
+the no-slip plane, and the bed where it started. Usage: test_current.py SEDSPH SRC_DIR"""
 import csv
 import os
 import subprocess
@@ -52,5 +55,23 @@ with tempfile.TemporaryDirectory() as tmp:
     same = open(os.path.join(part, "frames", "frame_00006.vtu"), "rb").read() == \
         open(os.path.join(straight, "frames", "frame_00006.vtu"), "rb").read()
     check("restarted at 1.5 s: the frame at 3 s bit for bit the straight run's", code == 0 and same, out)
+
+    bed_run = os.path.join(tmp, "bed")
+    p = subprocess.run([SEDSPH, "run", os.path.join(SRC, "cases", "channel_over_fixed_bed.toml"), "--out", bed_run,
+                        "--set", "run.end_time=3", "--set", "run.output_interval=3", "-q", "--threads", "1"],
+                       capture_output=True, text=True, timeout=900)
+    check("the fixed-bed run", p.returncode == 0, p.stdout + p.stderr)
+    first = meshio.read(os.path.join(bed_run, "frames", "frame_00000.vtu"))
+    last = meshio.read(os.path.join(bed_run, "frames", "frame_00001.vtu"))
+    phase = np.ravel(last.point_data["phase"])
+    water, sand = phase == 0, phase == 1
+    z, u = last.points[water, 1], last.point_data["velocity"][water, 0]
+    F_bed = 2.0e-4  # the case's physics.body_force
+    exact = F_bed * z * (H - z) / (2 * NU)
+    err = float(np.max(np.abs(u - exact)) / exact.max())
+    check(f"over the fixed bed: profile within 2 % of the exact one (L-inf {100 * err:.3f} % of the peak)",
+          err < 0.02)
+    moved = float(np.max(np.abs(last.points[sand] - first.points[sand])))
+    check(f"the bed stays where it started (largest displacement {moved:.1e} m)", moved == 0.0)
 
 sys.exit(finish())
