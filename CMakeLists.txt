@@ -66,6 +66,8 @@ file(GLOB SEDSPH_SOURCES CONFIGURE_DEPENDS
   src/core/*.cpp src/geometry/*.cpp src/physics/*.cpp src/driver/*.cpp src/solver/*.cpp src/io/*.cpp
   src/analysis/*.cpp)
 add_library(sedsph_lib STATIC ${SEDSPH_SOURCES})
+# The implicit solve writes each of its fused multiply-adds (std::fma): the compiler adds none.
+set_source_files_properties(src/solver/implicit_viscosity.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(sedsph_lib PUBLIC src)
 target_compile_definitions(sedsph_lib PUBLIC SEDSPH_VERSION="${PROJECT_VERSION}"
   SEDSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

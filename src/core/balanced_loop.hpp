@@ -46,14 +46,7 @@ class BalancedLoop {
       if (n) body(std::size_t{0}, n);
       return;
     }
-    // blocks of at most kBlock particles, as many for each thread and of equal sizes (blocks of
-    // 2048 and a partial last one gave one thread 6,144 of a 10,471-particle case, the other 4,327)
-    const std::size_t t = static_cast<std::size_t>(threads);
-    const std::size_t blocks = t * ((n + t * kBlock - 1) / (t * kBlock));
-    start_.resize(blocks + 1);
-    for (std::size_t k = 0; k <= blocks; ++k)
-      start_[k] = static_cast<std::uint32_t>(k * n / blocks);
-    dealer_.deal(start_, 0, 1, threads);
+    plan(n, threads);
 #pragma omp parallel num_threads(threads)
     dealer_.sweep([&](int k) { body(std::size_t{start_[k]}, std::size_t{start_[k + 1]}); });
   }
@@ -65,12 +58,47 @@ class BalancedLoop {
     });
   }
 
+  // body(begin, end, sums) for the ranges of [0, n), each range adding into its own K sums (zero
+  // at its start); then the ranges' sums added to out[] in range order, so that which thread ran
+  // which range never changes a result (OpenMP's reductions add in the threads' arrival order).
+  template <std::size_t K, class Body>
+  void sums(std::size_t n, double (&out)[K], Body&& body) {
+    const int threads = omp_get_max_threads();
+    if (n < kParallelLoopMin || threads <= 1) {
+      double s[K] = {};
+      if (n) body(std::size_t{0}, n, s);
+      for (std::size_t c = 0; c < K; ++c) out[c] += s[c];
+      return;
+    }
+    const std::size_t blocks = plan(n, threads);
+    partial_.assign(blocks * K, 0.0);
+#pragma omp parallel num_threads(threads)
+    dealer_.sweep(
+        [&](int k) { body(std::size_t{start_[k]}, std::size_t{start_[k + 1]}, &partial_[k * K]); });
+    for (std::size_t k = 0; k < blocks; ++k)
+      for (std::size_t c = 0; c < K; ++c) out[c] += partial_[k * K + c];
+  }
+
   // particles per block: some ten microseconds of work, so that the last block taken leaves the
   // other thread a short wait, and a claim (one atomic on the thread's own cache line) is cheap
   static constexpr std::size_t kBlock = 2048;
 
  private:
+  // blocks of at most kBlock particles, as many for each thread and of equal sizes (blocks of
+  // 2048 and a partial last one gave one thread 6,144 of a 10,471-particle case, the other 4,327),
+  // dealt to the threads; returns their number
+  std::size_t plan(std::size_t n, int threads) {
+    const std::size_t t = static_cast<std::size_t>(threads);
+    const std::size_t blocks = t * ((n + t * kBlock - 1) / (t * kBlock));
+    start_.resize(blocks + 1);
+    for (std::size_t k = 0; k <= blocks; ++k)
+      start_[k] = static_cast<std::uint32_t>(k * n / blocks);
+    dealer_.deal(start_, 0, 1, threads);
+    return blocks;
+  }
+
   std::vector<std::uint32_t> start_;
+  std::vector<double> partial_;  // the ranges' sums (sums())
   StripeDealer dealer_;
 };
 

@@ -34,12 +34,11 @@ int NeighbourGrid::cell_of(const Vec& x) const {
 const std::vector<std::uint32_t>& NeighbourGrid::build(const std::vector<Vec>& pos) {
   const std::size_t n = pos.size();
   const std::size_t ncell = static_cast<std::size_t>(nx_) * nz_;
-  const bool parallel = n >= kParallelLoopMin;
   cell_of_particle_.resize(n);
   // (the cells in parallel; the counting sort's passes over them are cheap next to it, and serial)
-#pragma omp parallel for schedule(static) if (parallel)
-  for (std::size_t i = 0; i < n; ++i)
+  loop_.each(n, [&](std::size_t i) {
     cell_of_particle_[i] = static_cast<std::uint32_t>(cell_of(pos[i]));
+  });
   std::fill(cell_start_.begin(), cell_start_.end(), 0u);
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_particle_[i] + 1];
   for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
@@ -56,9 +55,7 @@ const std::vector<std::uint32_t>& NeighbourGrid::build(const std::vector<Vec>& p
     const int axis = stripe_axis();
     std::uint32_t* o = order_.data();
     const std::uint32_t* start = cell_start_.data();
-    const auto cells = static_cast<std::int64_t>(ncell);
-#pragma omp parallel for schedule(dynamic, 256) if (parallel)
-    for (std::int64_t c = 0; c < cells; ++c) {
+    loop_.each(ncell, [&](std::size_t c) {
       for (std::uint32_t k = start[c] + 1; k < start[c + 1]; ++k) {
         const std::uint32_t v = o[k];
         const double x = pos[v][axis];
@@ -66,7 +63,7 @@ const std::vector<std::uint32_t>& NeighbourGrid::build(const std::vector<Vec>& p
         for (; m > start[c] && pos[o[m - 1]][axis] > x; --m) o[m] = o[m - 1];
         o[m] = v;
       }
-    }
+    });
   }
   return order_;
 }

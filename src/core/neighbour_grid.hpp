@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/balanced_loop.hpp"
 #include "core/vec.hpp"
 
 namespace sedsph {
@@ -74,6 +75,7 @@ class NeighbourGrid {
   bool ordered_ = false, built_ordered_ = false;
   int nx_ = 0, nz_ = 0;
   std::vector<std::uint32_t> order_, cell_start_, cell_of_particle_, fill_;
+  BalancedLoop loop_;  // build()'s loops over the particles and the cells
 };
 
 }  // namespace sedsph

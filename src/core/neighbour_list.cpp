@@ -193,15 +193,17 @@ void NeighbourList::build_lists(const std::vector<Vec>& pos, bool parallel,
   // Rounded to float, each coordinate moves by at most 2^-24 of its magnitude: the stored
   // position is within sqrt(kDim) 2^-24 max|x| of the exact one (doubled for margin).
   built_at_.resize(n);
-  double largest = 0;
-#pragma omp parallel for reduction(max        \
-                                   : largest) \
-    schedule(static) if (parallel && n >= kParallelLoopMin)
-  for (std::size_t i = 0; i < n; ++i)
-    for (int k = 0; k < kDim; ++k) {
-      built_at_[i][k] = static_cast<float>(pos[i][k]);
-      largest = std::max(largest, std::fabs(pos[i][k]));
-    }
+  std::atomic<double> largest_at{0.0};
+  loop_.ranges(n, [&](std::size_t b, std::size_t e) {
+    double m = 0;
+    for (std::size_t i = b; i < e; ++i)
+      for (int k = 0; k < kDim; ++k) {
+        built_at_[i][k] = static_cast<float>(pos[i][k]);
+        m = std::max(m, std::fabs(pos[i][k]));
+      }
+    atomic_max(largest_at, m);
+  });
+  const double largest = largest_at.load();
   const double built_err = 2.0 * std::sqrt(static_cast<double>(kDim)) * largest * 0x1p-24;
   // displacement from the stored position <= skin/2 - its rounding bound: the exact displacement
   // is then <= skin/2 (none holds if the rounding takes the whole margin)

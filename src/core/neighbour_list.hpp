@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/balanced_loop.hpp"
 #include "core/neighbour_grid.hpp"
 #include "core/pair_workspace.hpp"
 #include "core/stripe_dealer.hpp"
@@ -133,6 +134,7 @@ class NeighbourList {
   std::vector<std::vector<std::uint32_t>> stage_;
   std::vector<std::uint32_t> chunk_start_;  // the chunks' first particles, and the end
   StripeDealer dealer_;
+  BalancedLoop loop_;                // the build positions' loop
   mutable PairWorkspace workspace_;  // (workspace())
 };
 

@@ -2,6 +2,7 @@
 // lagged gradient's sums, the options' sums), set up by name, and run over every pair.
 #include "solver/force_pass.hpp"
 
+#include "solver/case_physics.hpp"
 #include "solver/simulation.hpp"
 
 namespace sedsph {
@@ -34,7 +35,12 @@ T ForcePass<Mix, Fused, Extras, Xsph>::make(const ForceSetup& s) {
   else if constexpr (std::is_same_v<T, ContinuityTerm>)
     return {c.continuity == ContinuityForm::Grenier};
   else if constexpr (std::is_same_v<T, DensityDiffusionTerm<kMany>>)
-    return {c.diffusion, s.delta_h_c0, c.gravity, s.eos[0], &s.eos};
+    return {c.diffusion != DensityDiffusion::None,
+            c.diffusion == DensityDiffusion::Fourtakas,
+            s.delta_h_c0,
+            c.gravity,
+            s.eos[0],
+            &s.eos};
   else if constexpr (std::is_same_v<T, ShiftingTerm>)
     return {s.inv_w_dx};
   else if constexpr (std::is_same_v<T, XsphTerm>)

@@ -1,15 +1,14 @@
 // The force pass (MODEL.md §3, §4, §8): every pair once, momentum and continuity of both sides,
 // the boundary forces, the time-step data, and the sums of the options that ride along (the
 // implicit update's rows, XSPH, shifting, the lagged gradient). Its pairs come in classes by
-// neighbour kind, each a fold over a list of named terms (solver/terms/):
+// neighbour kind, each a fold over a list of named terms (physics/terms/):
 //   fluid-fluid                 FluidTerms, in the pair loop's lanes too (kLanes)
 //   fluid-wall, repulsive       RepulsiveWallTerms
 //   fluid-wall, extrapolated    ExtrapolatedWallTerms
 //   fluid-wall, dynamic         DynamicWallTerms
 //   dynamic wall-fluid          the continuity of the wall particle
-// A list's order is the order of the sums (a term that adds to the radial factor before the
-// force is formed, the momentum terms in a fixed order): the results do not depend on it
-// beyond round-off, but a fixed order keeps them bit for bit.
+// A list's order is the order of the sums: the results do not depend on it beyond round-off,
+// but a fixed order keeps them bit for bit.
 #pragma once
 #include <algorithm>
 #include <tuple>
@@ -17,15 +16,14 @@
 #include <vector>
 
 #include "core/pair_loop.hpp"
+#include "physics/terms/density.hpp"
+#include "physics/terms/gradient.hpp"
+#include "physics/terms/pair_state.hpp"
+#include "physics/terms/position.hpp"
+#include "physics/terms/pressure.hpp"
+#include "physics/terms/viscosity.hpp"
+#include "physics/terms/walls.hpp"  // (and physics/velocity_gradient.hpp, by terms/gradient.hpp)
 #include "solver/simulation.hpp"
-#include "solver/terms/density.hpp"
-#include "solver/terms/gradient.hpp"
-#include "solver/terms/pair_state.hpp"
-#include "solver/terms/position.hpp"
-#include "solver/terms/pressure.hpp"
-#include "solver/terms/viscosity.hpp"
-#include "solver/terms/walls.hpp"
-#include "solver/velocity_gradient.hpp"
 
 namespace sedsph {
 
@@ -50,9 +48,8 @@ struct ForceSetup {
   double inv_w_dx;           // numerics.shifting: 1/W(dx) (0: off)
   double inv_w_dp;           // numerics.tensile_correction: 1/W(dp) (0: off)
   bool lanes;                // Simulation::set_lanes
-  // The walls' loads (a case with a named wall, else null): per boundary particle j and fluid
-  // phase k, wall_force[j * phases + k] = -sum_i m_i a_ij over the fluid i of phase k, the
-  // reaction of the momentum terms of its pairs (zeroed before the pass).
+  // The walls' loads (with a named wall, else null): wall_force[j * phases + k] = -sum_i m_i a_ij
+  // over the fluid i of phase k, the reaction of its pairs' momentum terms (zeroed before)
   Vec* wall_force;
 };
 
@@ -65,7 +62,7 @@ struct ForcePass {
   // W itself (not its gradient) enters only XSPH, shifting, the tensile correction and C
   static constexpr bool kNeedsKernelValue = Xsph || Fused == FusedSums::StrainConc;
 
-  // The named terms, each once; a term the case does not use is Absent (solver/terms/).
+  // The named terms, each once; a term the case does not use is Absent (physics/terms/).
   using Laminar = LaminarTerm<Mix, Extras>;
   using Terms =
       std::tuple<TermIf<kFused, LaggedGradientTerm>, TermIf<kMany, InterfaceTerm>,
@@ -182,9 +179,8 @@ struct ForcePass {
     Vec gradc;        // the gradient of the particle concentration, with the tensile term
     double divr = 0;  // div r
   };
-  // The union of the terms' sums: the array that the pair loop keeps per particle (S = double),
-  // or kLanes particles' sums in the pair loop's lanes (S = Lanes). Without the options it is
-  // 24 bytes (40 with XSPH): the time-step data are not in it (Local).
+  // The union of the terms' sums, per particle (S = double) or for kLanes of them (S = Lanes):
+  // 24 bytes without the options (40 with XSPH); the time-step data are in Local.
   template <class S>
   struct AccT {
     VecT<kDim, S> a;  // momentum
@@ -198,9 +194,8 @@ struct ForcePass {
     [[no_unique_address]] std::conditional_t<Fused == FusedSums::StrainConc, ConcSums, NoSums> conc;
   };
   using Acc = AccT<double>;
-  // A particle's time-step data (its pair count, largest sigma and nu) from its own sweep (in
-  // registers: core/pair_loop.hpp); what a pair adds to them from j's side goes straight to the
-  // thread's maxima (fold), which gives the same maxima as a per-particle sum would.
+  // A particle's time-step data (pair count, largest sigma and nu) from its own sweep (in
+  // registers); j's side of a pair goes straight to the thread's maxima (fold): the same maxima.
   template <class S>
   struct LocalT {
     S sigma = 0;
@@ -301,7 +296,7 @@ struct ForcePass {
         lanes_equal(view.kind, nb.k, nb.count, static_cast<std::uint8_t>(Kind::Fluid));
     LaneMask left = nb.in && !fluid;  // the walls, and Fourtakas's pairs beyond the series
     const auto& diffusion = term<DensityDiffusionTerm<kMany>>();
-    if (diffusion.kind == DensityDiffusion::Fourtakas)
+    if (diffusion.fourtakas)
       left = left ||
              (nb.in && !diffusion.eos0.series_range(diffusion.eos0.rho0 *
                                                     dot(splat<Lanes>(diffusion.gravity), nb.rij)));
@@ -337,9 +332,8 @@ struct ForcePass {
     return a;
   }
 
-  // Each pair once (core/pair_loop.hpp): between fluid particles both sides' terms from the
-  // pair's shared factors (each term is m_j X_ij for i and m_i X_ji for j); with a boundary
-  // particle the one-sided terms of the sides that take part.
+  // Each pair once (core/pair_loop.hpp): between fluid particles both sides' terms from the pair's
+  // shared factors (m_j X_ij for i, m_i X_ji for j); with a boundary particle the one-sided ones.
   [[gnu::always_inline]] void pair_both(const Side& si, const Neighbour& nb, Acc& ai, Local& li,
                                         Acc& aj) const {
     const std::size_t i = si.i, j = nb.j;

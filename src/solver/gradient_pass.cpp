@@ -2,9 +2,10 @@
 // shear rate, HBP viscosity, yield stress, SPS stress and sediment concentration (MODEL.md §4-§6).
 #include "core/pair_loop.hpp"
 #include "physics/rheology.hpp"
+#include "physics/velocity_gradient.hpp"
+#include "solver/case_physics.hpp"
 #include "solver/particle_inputs.hpp"
 #include "solver/simulation.hpp"
-#include "solver/velocity_gradient.hpp"
 
 namespace sedsph {
 

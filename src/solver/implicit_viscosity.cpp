@@ -19,11 +19,18 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/threads.hpp"
-#include "solver/pair_physics.hpp"
+#include "physics/phases.hpp"
 #include "solver/simulation.hpp"
 
 namespace sedsph {
+
+// Each product-sum of the solve is written as fused (std::fma, one rounding) or not (a * b + c):
+// this file is compiled with -ffp-contract=off (CMakeLists.txt), so the compiler fuses nothing
+// of its own and the results do not hang on how it inlines the loops (DECISIONS.md, "the
+// implicit solve's own loops").
+inline void add_product(Vec& a, const Vec& x, double w) {  // a += x w, fused
+  for (int c = 0; c < kDim; ++c) a[c] = std::fma(x[c], w, a[c]);
+}
 
 void Simulation::implicit_viscosity(double dt, int picard) {
   const auto t_start = std::chrono::steady_clock::now();
@@ -51,8 +58,8 @@ void Simulation::implicit_viscosity(double dt, int picard) {
   Particles& p = p_;
   const bool guess = p.viscous_guess;  // (kept by every implicit case: Simulation::init)
   if (guess) {
-#pragma omp parallel for schedule(static) if (rows_.size() >= kParallelLoopMin)
-    for (std::size_t r = 0; r < rows_.size(); ++r) p.vel[rows_[r]] += p.viscous_rate[rows_[r]] * dt;
+    loop_.each(rows_.size(),
+               [&](std::size_t r) { add_product(p.vel[rows_[r]], p.viscous_rate[rows_[r]], dt); });
   }
   // Picard: the viscosities of the solved velocities, and the system (right-hand side u*) again.
   for (int k = 0; k <= picard; ++k) {
@@ -61,9 +68,9 @@ void Simulation::implicit_viscosity(double dt, int picard) {
   }
   if (guess) {
     const double inv_dt = 1.0 / dt;
-#pragma omp parallel for schedule(static) if (n >= kParallelLoopMin)
-    for (std::size_t i = 0; i < n; ++i)
+    loop_.each(n, [&](std::size_t i) {
       p.viscous_rate[i] = unknown_[i] ? (p.vel[i] - ustar_[i]) * inv_dt : Vec{};
+    });
   }
   timings_.viscous +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
@@ -75,45 +82,44 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
   Particles& p = p_;
   const std::size_t n = p.size();
   ViscousCSR& A = csr_;
-  // Below this size a conjugate-gradient iteration is a few microseconds: threads would cost more
-  // in start-up and barriers (and much more on an oversubscribed machine) than they save.
-  constexpr std::size_t kParallelRows = 20000;
   const std::vector<std::uint32_t>& rows = rows_;
   const std::size_t nr = rows.size();
-  const bool parallel = !serial_ && nr >= kParallelRows;
   const double* conc = (lagged_rheology_ ? p.conc_lagged : p.conc).data();
   A.val.resize(A.geo.size());
   A.diag.resize(n);
   A.rhs.resize(n);
   constexpr int D = kDim;
-  double bb[D] = {}, mm = 0;
-#pragma omp parallel for reduction(+ : bb[:D], mm) schedule(static) if (parallel)
-  for (std::size_t r = 0; r < nr; ++r) {
-    const std::size_t i = rows[r];
-    double diag = p.mass[i];
-    Vec rhs = ustar_[i] * p.mass[i];
-    const double nu_i = p.eta[i] / p.rho[i];  // a wall's pair viscosity: the fluid's own
-    for (std::size_t k = A.offset[i], e = A.offset[i] + A.used[i]; k < e; ++k) {
-      const std::size_t j = A.col[k];
-      const bool fj = p.kind[j] == Kind::Fluid;
-      // (rounded to the entry's precision before the diagonal takes it: a pair of unknowns then
-      // enters both rows' diagonals and off-diagonals with one value, and exchanges momentum
-      // exactly)
-      const double nu = A.with_nu ? 1.0 : (fj ? pair_viscosity(phases, p, conc, i, j) : nu_i);
-      const double w = static_cast<float>(dt * nu * A.geo[k]);
-      diag += w;
-      if (unknown_[j]) {
-        A.val[k] = w;
-      } else {  // known velocity: wall (Morris's extrapolation is in geo) or frozen sediment
-        A.val[k] = 0;
-        rhs += p.vel[j] * w;
+  double sums[D + 1] = {};  // |b|^2 of each component, and the masses' squares
+  loop_.sums(nr, sums, [&](std::size_t rb, std::size_t re, double* bb) {
+    for (std::size_t r = rb; r < re; ++r) {
+      const std::size_t i = rows[r];
+      double diag = p.mass[i];
+      Vec rhs = ustar_[i] * p.mass[i];
+      const double nu_i = p.eta[i] / p.rho[i];  // a wall's pair viscosity: the fluid's own
+      for (std::size_t k = A.offset[i], e = A.offset[i] + A.used[i]; k < e; ++k) {
+        const std::size_t j = A.col[k];
+        const bool fj = p.kind[j] == Kind::Fluid;
+        // (rounded to the entry's precision before the diagonal takes it: a pair of unknowns then
+        // enters both rows' diagonals and off-diagonals with one value, and exchanges momentum
+        // exactly)
+        const double nu = A.with_nu ? 1.0 : (fj ? pair_viscosity(phases, p, conc, i, j) : nu_i);
+        const double w = static_cast<float>(dt * nu * A.geo[k]);
+        diag += w;
+        if (unknown_[j]) {
+          A.val[k] = w;
+        } else {  // known velocity: wall (Morris's extrapolation is in geo) or frozen sediment
+          A.val[k] = 0;
+          add_product(rhs, p.vel[j], w);
+        }
       }
+      A.diag[i] = diag;
+      A.rhs[i] = rhs;
+      for (int c = 0; c < D; ++c) bb[c] = std::fma(rhs[c], rhs[c], bb[c]);
+      bb[D] = std::fma(p.mass[i], p.mass[i], bb[D]);
     }
-    A.diag[i] = diag;
-    A.rhs[i] = rhs;
-    for (int c = 0; c < D; ++c) bb[c] += rhs[c] * rhs[c];
-    mm += p.mass[i] * p.mass[i];
-  }
+  });
+  const double* bb = sums;
+  const double mm = sums[D];
 
   // Preconditioned conjugate gradients, one per velocity component, sharing the products, over the
   // unknowns' rows. The vectors that the products gather (x, d) are 0 at the known velocities.
@@ -122,11 +128,10 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
   cg_r_.resize(n);
   cg_z_.resize(n);
   cg_q_.resize(n);
-#pragma omp parallel for schedule(static) if (parallel)
-  for (std::size_t i = 0; i < n; ++i) {
+  loop_.each(n, [&](std::size_t i) {
     cg_x_[i] = unknown_[i] ? p.vel[i] : Vec{};  // the first guess (Simulation::implicit_viscosity)
     cg_d_[i] = Vec{};
-  }
+  });
   // (A x)_i of row i
   auto product = [&](const std::vector<Vec>& x, std::size_t i) {
     Vec s = x[i] * A.diag[i];
@@ -138,18 +143,21 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
   const double floor = 1e-12 * c0_ * std::sqrt(mm);
   double target[D];
   for (int c = 0; c < D; ++c) target[c] = cfg_.implicit.tolerance * std::sqrt(bb[c]) + floor;
-  double rz[D] = {}, rr[D] = {};
-#pragma omp parallel for reduction(+ : rz[:D], rr[:D]) schedule(static) if (parallel)
-  for (std::size_t r = 0; r < nr; ++r) {
-    const std::size_t i = rows[r];
-    cg_r_[i] = A.rhs[i] - product(cg_x_, i);
-    cg_z_[i] = cg_r_[i] * (1.0 / A.diag[i]);
-    cg_d_[i] = cg_z_[i];  // (the products of this loop gather x, not d)
-    for (int c = 0; c < D; ++c) {
-      rz[c] += cg_r_[i][c] * cg_z_[i][c];
-      rr[c] += cg_r_[i][c] * cg_r_[i][c];
+  double rzr[2 * D] = {};  // r.z and r.r of each component
+  loop_.sums(nr, rzr, [&](std::size_t rb, std::size_t re, double* s) {
+    for (std::size_t r = rb; r < re; ++r) {
+      const std::size_t i = rows[r];
+      cg_r_[i] = A.rhs[i] - product(cg_x_, i);
+      cg_z_[i] = cg_r_[i] * (1.0 / A.diag[i]);
+      cg_d_[i] = cg_z_[i];  // (the products of this loop gather x, not d)
+      for (int c = 0; c < D; ++c) {
+        s[c] = std::fma(cg_r_[i][c], cg_z_[i][c], s[c]);
+        s[D + c] = std::fma(cg_r_[i][c], cg_r_[i][c], s[D + c]);
+      }
     }
-  }
+  });
+  double rz[D], rr[D];
+  for (int c = 0; c < D; ++c) rz[c] = rzr[c], rr[c] = rzr[D + c];
   constexpr int kMaxIterations = 1000;
   int it = 0;
   bool done[D];
@@ -162,39 +170,42 @@ void Simulation::solve_viscous(double dt, const std::vector<PhaseData>& phases) 
   while (!all_done() && it < kMaxIterations) {
     ++it;
     double dq[D] = {};
-#pragma omp parallel for reduction(+ : dq[:D]) schedule(static) if (parallel)
-    for (std::size_t r = 0; r < nr; ++r) {
-      const std::size_t i = rows[r];
-      cg_q_[i] = product(cg_d_, i);
-      for (int c = 0; c < D; ++c) dq[c] += cg_d_[i][c] * cg_q_[i][c];
-    }
+    loop_.sums(nr, dq, [&](std::size_t rb, std::size_t re, double* s) {
+      for (std::size_t r = rb; r < re; ++r) {
+        const std::size_t i = rows[r];
+        cg_q_[i] = product(cg_d_, i);
+        for (int c = 0; c < D; ++c) s[c] += cg_d_[i][c] * cg_q_[i][c];
+      }
+    });
     double alpha[D];
     for (int c = 0; c < D; ++c) alpha[c] = done[c] || dq[c] <= 0 ? 0.0 : rz[c] / dq[c];
-    double rz_new[D] = {}, rr_new[D] = {};
-#pragma omp parallel for reduction(+ : rz_new[:D], rr_new[:D]) schedule(static) if (parallel)
-    for (std::size_t r = 0; r < nr; ++r) {
-      const std::size_t i = rows[r];
-      for (int c = 0; c < D; ++c) {
-        cg_x_[i][c] += alpha[c] * cg_d_[i][c];
-        cg_r_[i][c] -= alpha[c] * cg_q_[i][c];
-        cg_z_[i][c] = cg_r_[i][c] / A.diag[i];
-        rz_new[c] += cg_r_[i][c] * cg_z_[i][c];
-        rr_new[c] += cg_r_[i][c] * cg_r_[i][c];
+    double rzr_new[2 * D] = {};
+    loop_.sums(nr, rzr_new, [&](std::size_t rb, std::size_t re, double* s) {
+      for (std::size_t r = rb; r < re; ++r) {
+        const std::size_t i = rows[r];
+        for (int c = 0; c < D; ++c) {
+          cg_x_[i][c] = std::fma(alpha[c], cg_d_[i][c], cg_x_[i][c]);
+          cg_r_[i][c] = std::fma(-alpha[c], cg_q_[i][c], cg_r_[i][c]);
+          cg_z_[i][c] = cg_r_[i][c] / A.diag[i];
+          s[c] += cg_r_[i][c] * cg_z_[i][c];
+          s[D + c] += cg_r_[i][c] * cg_r_[i][c];
+        }
       }
-    }
+    });
+    const double* rz_new = rzr_new;
+    const double* rr_new = rzr_new + D;
     double beta[D];
     for (int c = 0; c < D; ++c) {
       if (std::sqrt(rr_new[c]) <= target[c] || dq[c] <= 0) done[c] = true;
       beta[c] = rz[c] > 0 ? rz_new[c] / rz[c] : 0.0;
       rz[c] = rz_new[c];
     }
-#pragma omp parallel for schedule(static) if (parallel)
-    for (std::size_t r = 0; r < nr; ++r)
+    loop_.each(nr, [&](std::size_t r) {
       for (int c = 0; c < D; ++c)
-        cg_d_[rows[r]][c] = cg_z_[rows[r]][c] + beta[c] * cg_d_[rows[r]][c];
+        cg_d_[rows[r]][c] = std::fma(beta[c], cg_d_[rows[r]][c], cg_z_[rows[r]][c]);
+    });
   }
-#pragma omp parallel for schedule(static) if (parallel)
-  for (std::size_t r = 0; r < nr; ++r) p.vel[rows[r]] = cg_x_[rows[r]];
+  loop_.each(nr, [&](std::size_t r) { p.vel[rows[r]] = cg_x_[rows[r]]; });
   timings_.viscous_iterations += it;
   ++timings_.viscous_solves;
   if (!all_done()) ++timings_.viscous_unconverged;

@@ -7,7 +7,7 @@
 
 #include "core/balanced_loop.hpp"
 #include "core/pair_loop.hpp"
-#include "solver/pair_physics.hpp"
+#include "physics/phases.hpp"
 #include "solver/simulation.hpp"
 
 namespace sedsph {

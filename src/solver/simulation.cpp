@@ -8,6 +8,7 @@
 
 #include "core/balanced_loop.hpp"
 #include "core/threads.hpp"
+#include "solver/case_physics.hpp"
 #include "solver/setup.hpp"
 
 namespace sedsph {

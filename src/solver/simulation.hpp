@@ -11,14 +11,13 @@
 #include "io/config.hpp"
 #include "physics/boundary_force.hpp"
 #include "physics/eos.hpp"
+#include "physics/pair_data.hpp"
+#include "physics/phases.hpp"
 #include "physics/sps.hpp"
-#include "solver/pair_physics.hpp"
 #include "solver/time_step.hpp"
 #include "solver/wall_motion.hpp"
 
 namespace sedsph {
-
-struct PhaseData;  // solver/pair_physics.hpp
 
 // A run that cannot go on: NaN, density out of band, time step collapse, mass escape.
 struct BlowUp : std::runtime_error {
@@ -56,42 +55,6 @@ struct StepTimings {
   double viscous = 0;       // s: implicit viscous solves (assembly and conjugate gradients)
   long viscous_solves = 0, viscous_iterations = 0;
   long viscous_unconverged = 0;  // solves that hit the iteration cap
-};
-
-// The neighbours of the implicit viscous system (implicit_viscosity.cpp), written by the force
-// pass: for fluid particle i, entries offset[i] .. offset[i] + used[i] hold the neighbour j and
-// the laminar weight without nu (geo; with with_nu, times nu_ij), and after assembly the matrix
-// entry dt nu_ij geo (val, 0 for a known velocity); diag and rhs per particle.
-// The weights are single precision: the force pass's stores to its neighbours' rows are about a
-// tenth of its time, and their size is what costs (docs/PERFORMANCE.md). Both rows of a pair
-// hold the same rounded weight, so the system stays symmetric positive definite; the rounding
-// (6e-8 relative) is a viscosity change far below the solve's tolerance (1e-6) and the
-// viscosities' own uncertainty. diag and rhs, and the solve's vectors, stay double.
-struct ViscousCSR {
-  bool with_nu = false;  // geo already carries the pair viscosity nu_ij (no Picard re-evaluation)
-  std::vector<std::size_t> offset;
-  std::vector<std::uint32_t> used, col;
-  std::vector<float> geo, val;
-  std::vector<double> diag;
-  std::vector<Vec> rhs;
-};
-
-// Per-particle quantities of one rate evaluation that every pair of the force pass needs:
-// computed once per particle, so the pair function multiplies instead of dividing.
-struct PairInputs {
-  std::vector<double> inv_rho;  // 1/rho
-  std::vector<double> p_rho2;   // P/rho^2
-  std::vector<double> sound;    // c(rho)
-  // The SPS stress / rho the force pass reads, one array per component, for the pair loop's
-  // lanes (which then load kLanes particles' values with one load each; sized only then).
-  std::vector<double> stress_xx, stress_xz, stress_zz;
-  // numerics.tensile_correction: R_i = 0.01 P/rho^2 (P > 0) or 0.2 |P|/rho^2 (sized only then)
-  std::vector<double> tensile;
-  void resize(std::size_t n) {
-    inv_rho.resize(n);
-    p_rho2.resize(n);
-    sound.resize(n);
-  }
 };
 
 class Simulation {

@@ -5,7 +5,7 @@
 
 #include "core/pair_loop.hpp"
 #include "core/particles.hpp"
-#include "solver/pair_physics.hpp"
+#include "physics/phases.hpp"
 
 namespace sedsph {
 

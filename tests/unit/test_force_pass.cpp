@@ -1,4 +1,4 @@
-// The force pass's pair classes and named terms (solver/force_pass.hpp, solver/terms/):
+// The force pass's pair classes and named terms (solver/force_pass.hpp, physics/terms/):
 //  - the whole pass through the pair loop against the brute-force O(N^2) loop, on a random
 //    two-phase set with each wall method;
 //  - each fluid term's symmetric evaluation of a pair (i, j) against the two one-sided views of
@@ -224,8 +224,8 @@ TEST(ForcePassTerms, SymmetricEvaluationEqualsTheTwoOneSidedOnes) {
   const TensileTerm tensile{1.0 / CubicSplineKernel{h}.W(h / 1.5)};
   const ArtificialViscosityTerm artificial{0.1, h};
   const ContinuityTerm continuity{true};
-  const DensityDiffusionTerm<false> diffusion{DensityDiffusion::MolteniColagrossi, 0.1 * h * 20.0,
-                                              Vec{{0.0, -9.81}}, TaitEOS(1000.0, 20.0), nullptr};
+  const DensityDiffusionTerm<false> diffusion{
+      true, false, 0.1 * h * 20.0, Vec{{0.0, -9.81}}, TaitEOS(1000.0, 20.0), nullptr};
   const XsphTerm xsph{0.5};
   const LaminarTerm<PhaseMix::OneNewtonian, false> laminar{nullptr, nullptr, nullptr, false,
                                                            false,   nullptr, 0.01};

@@ -9,6 +9,7 @@
 
 #include "io/case_file.hpp"
 #include "physics/pore_pressure.hpp"
+#include "solver/case_physics.hpp"
 #include "solver/simulation.hpp"
 
 using namespace sedsph;

@@ -199,3 +199,51 @@ TEST(Threads, BalancedLoopVisitsEveryParticleOnce) {
     }
   omp_set_num_threads(saved);
 }
+
+// BalancedLoop::sums adds each block's own sums into the result in block order: the same bits
+// whichever thread ran which block (OpenMP's reductions add in the threads' arrival order), and
+// on one thread the plain sum in index order.
+TEST(Threads, BalancedLoopSumsAddTheBlocksInOrder) {
+  const int saved = omp_get_max_threads();
+  for (int team : {1, 2, 3})
+    for (std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{1000},
+                          sedsph::kParallelLoopMin, std::size_t{20011}}) {
+      omp_set_num_threads(team);
+      sedsph::BalancedLoop loop;
+      auto x = [](std::size_t i) { return 1.0 / static_cast<double>(i + 1); };  // (inexact sums)
+      // the expected value: the blocks' sums, each in index order, added in block order
+      std::size_t blocks = 1;
+      if (team > 1 && n >= sedsph::kParallelLoopMin) {
+        const std::size_t t = static_cast<std::size_t>(team), b = sedsph::BalancedLoop::kBlock;
+        blocks = t * ((n + t * b - 1) / (t * b));
+      }
+      double expected[2] = {0.5, 0.0};
+      for (std::size_t k = 0; k < blocks; ++k) {
+        double s[2] = {};
+        for (std::size_t i = k * n / blocks; i < (k + 1) * n / blocks; ++i) {
+          s[0] += x(i);
+          s[1] += x(i) * x(i);
+        }
+        expected[0] += s[0];
+        expected[1] += s[1];
+      }
+      for (int repeat = 0; repeat < 3; ++repeat) {
+        std::atomic<std::size_t> done{0};
+        double out[2] = {0.5, 0.0};
+        loop.sums(n, out, [&](std::size_t b, std::size_t e, double* s) {
+          // thread 0 stalls in its first block on the first pass: the others take its blocks
+          if (repeat == 0 && b == 0 && omp_get_thread_num() == 0 && team > 1 &&
+              n >= sedsph::kParallelLoopMin)
+            hold_until(done, n - 2 * sedsph::BalancedLoop::kBlock);
+          for (std::size_t i = b; i < e; ++i) {
+            s[0] += x(i);
+            s[1] += x(i) * x(i);
+          }
+          done += e - b;
+        });
+        EXPECT_EQ(out[0], expected[0]) << "n = " << n << ", team of " << team;
+        EXPECT_EQ(out[1], expected[1]) << "n = " << n << ", team of " << team;
+      }
+    }
+  omp_set_num_threads(saved);
+}

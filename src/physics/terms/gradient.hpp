@@ -1,8 +1,8 @@
 // The sums that the force pass gathers for the next evaluation when the velocity gradient is
-// lagged (solver/velocity_gradient.hpp): the gradient's terms and the concentration's.
+// lagged (physics/velocity_gradient.hpp): the gradient's terms and the concentration's.
 #pragma once
-#include "solver/terms/pair_state.hpp"
-#include "solver/velocity_gradient.hpp"
+#include "physics/terms/pair_state.hpp"
+#include "physics/velocity_gradient.hpp"
 
 namespace sedsph {
 

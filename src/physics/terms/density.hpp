@@ -5,7 +5,7 @@
 
 #include "physics/eos.hpp"
 #include "physics/pair_terms.hpp"
-#include "solver/terms/pair_state.hpp"
+#include "physics/terms/pair_state.hpp"
 
 namespace sedsph {
 
@@ -40,7 +40,8 @@ struct ContinuityTerm {
 // Density diffusion within a phase: delta h c0 2 V_j (rho_i - rho_j) (r.grad W)/(r^2 + eta^2).
 template <bool ManyPhases>
 struct DensityDiffusionTerm {
-  DensityDiffusion kind;
+  bool on;         // numerics.density_diffusion is not "none"
+  bool fourtakas;  // ... and is "fourtakas"
   double delta_h_c0;
   Vec gravity;                      // Fourtakas: the hydrostatic part rho0 g . r_ij
   TaitEOS eos0;                     // the phase of a one-phase case
@@ -48,9 +49,9 @@ struct DensityDiffusionTerm {
   template <class St, class A, class L>
   [[gnu::always_inline]] void fluid(St& s, A& ai, L&, A& aj) const {
     using S = decltype(s.fr);
-    if (kind == DensityDiffusion::None || s.interface) return;
+    if (!on || s.interface) return;
     S dij = s.rhoi - s.rhoj, dji = s.rhoj - s.rhoi;
-    if (kind == DensityDiffusion::Fourtakas) {  // not odd in r_ij: both sides
+    if (fourtakas) {  // not odd in r_ij: both sides
       const TaitEOS& e = ManyPhases ? (*eos)[s.si.phase] : eos0;
       const auto hydro =
           e.density_change_both(s.nb.keep(e.rho0 * dot(splat<S>(gravity), s.nb.rij)));

@@ -1,7 +1,7 @@
 // The position update's corrections (MODEL.md §9 and beyond the paper): XSPH, and Lind et al.'s
 // (2012) shifting with its concentration gradient and free-surface detection.
 #pragma once
-#include "solver/terms/pair_state.hpp"
+#include "physics/terms/pair_state.hpp"
 
 namespace sedsph {
 

@@ -13,8 +13,8 @@
 
 #include "core/pair_loop.hpp"
 #include "core/particles.hpp"
-#include "solver/pair_physics.hpp"
-#include "solver/simulation.hpp"
+#include "physics/pair_data.hpp"
+#include "physics/phases.hpp"
 
 namespace sedsph {
 

@@ -4,7 +4,7 @@
 #pragma once
 #include "physics/boundary_force.hpp"
 #include "physics/pair_terms.hpp"
-#include "solver/terms/pair_state.hpp"
+#include "physics/terms/pair_state.hpp"
 
 namespace sedsph {
 

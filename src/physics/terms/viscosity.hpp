@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "physics/pair_terms.hpp"
-#include "solver/terms/pair_state.hpp"
+#include "physics/terms/pair_state.hpp"
 
 namespace sedsph {
 

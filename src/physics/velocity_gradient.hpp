@@ -8,8 +8,7 @@
 
 #include "core/pair_loop.hpp"
 #include "core/particles.hpp"
-#include "io/config.hpp"
-#include "solver/pair_physics.hpp"
+#include "physics/phases.hpp"
 
 namespace sedsph {
 
@@ -206,11 +205,5 @@ struct VelocityGradient {
     t.zz -= rij[1] * rij[1] * FV;
   }
 };
-
-inline VelocityGradient velocity_gradient(const Config& cfg, const Particles& p,
-                                          const std::vector<PhaseData>& phases) {
-  return {p, phases, cfg.gradient_correction,
-          cfg.wall_shear && cfg.boundary != BoundaryMethod::Dynamic, cfg.dx};
-}
 
 }  // namespace sedsph

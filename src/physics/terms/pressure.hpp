@@ -3,7 +3,7 @@
 // enter.
 #pragma once
 #include "physics/pair_terms.hpp"
-#include "solver/terms/pair_state.hpp"
+#include "physics/terms/pair_state.hpp"
 
 namespace sedsph {
 
