@@ -73,8 +73,11 @@ class BalancedLoop {
     const std::size_t blocks = plan(n, threads);
     partial_.assign(blocks * K, 0.0);
 #pragma omp parallel num_threads(threads)
-    dealer_.sweep(
-        [&](int k) { body(std::size_t{start_[k]}, std::size_t{start_[k + 1]}, &partial_[k * K]); });
+    dealer_.sweep([&](int k) {  // (a block's sums on its thread's stack: no cache line shared)
+      double s[K] = {};
+      body(std::size_t{start_[k]}, std::size_t{start_[k + 1]}, s);
+      std::copy(s, s + K, &partial_[k * K]);
+    });
     for (std::size_t k = 0; k < blocks; ++k)
       for (std::size_t c = 0; c < K; ++c) out[c] += partial_[k * K + c];
   }
