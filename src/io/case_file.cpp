@@ -376,27 +376,23 @@ Config build_config(const toml::table& top, const std::string& file) {
 std::vector<BlockConfig> Config::regions() const {
   std::vector<BlockConfig> out;
   for (const BedConfig& d : beds) {
-    BlockConfig b;
-    b.shape = Shape::BelowProfile;
-    b.phase = d.phase;
-    b.phase_index = d.phase_index;
-    b.points = d.profile;
-    b.limit = d.bottom;
-    b.velocity = d.velocity;
-    b.line = d.line;
-    const Box box = geometry::ProfileRegion{d.profile, true, d.bottom}.bounds();
-    b.min = box.min;
-    b.max = box.max;
-    out.push_back(b);
-    if (d.above_phase.empty()) continue;
-    b.shape = Shape::AboveProfile;
-    b.phase = d.above_phase;
-    b.phase_index = d.above_index;
-    b.limit = d.level;
-    const Box above = geometry::ProfileRegion{d.profile, false, d.level}.bounds();
-    b.min = above.min;
-    b.max = above.max;
-    out.push_back(b);
+    // the region below the profile down to `bottom`, or above it up to `level`
+    auto add = [&](bool below, const std::string& phase, int index, double limit) {
+      BlockConfig b;
+      b.shape = below ? Shape::BelowProfile : Shape::AboveProfile;
+      b.phase = phase;
+      b.phase_index = index;
+      b.points = d.profile;
+      b.limit = limit;
+      b.velocity = d.velocity;
+      b.line = d.line;
+      const Box box = geometry::ProfileRegion{d.profile, below, limit}.bounds();
+      b.min = box.min;
+      b.max = box.max;
+      out.push_back(b);
+    };
+    add(true, d.phase, d.phase_index, d.bottom);
+    if (!d.above_phase.empty()) add(false, d.above_phase, d.above_index, d.level);
   }
   out.insert(out.end(), blocks.begin(), blocks.end());
   return out;
