@@ -62,30 +62,23 @@ struct ForcePass {
   // W itself (not its gradient) enters only XSPH, shifting, the tensile correction and C
   static constexpr bool kNeedsKernelValue = Xsph || Fused == FusedSums::StrainConc;
 
-  // The named terms, each once; a term the case does not use is Absent (physics/terms/).
+  // The classes' term lists (physics/terms/; a term the case does not use is Absent), and the
+  // pass's terms, each once in the order of first use.
   using Laminar = LaminarTerm<Mix, Extras>;
-  using Terms =
-      std::tuple<TermIf<kFused, LaggedGradientTerm>, TermIf<kMany, InterfaceTerm>,
-                 TermIf<Xsph, TensileTerm>, PressureTerm, Laminar,
-                 TermIf<Fused == FusedSums::StrainConc, ConcentrationTerm>, ArtificialViscosityTerm,
-                 RadialForce, ParticleStressTerm, ContinuityTerm, DensityDiffusionTerm<kMany>,
-                 TermIf<Extras && Xsph, ShiftingTerm>, TermIf<Xsph, XsphTerm>, RepulsiveForceTerm,
-                 WallViscosityTerm, TermIf<Extras, ExtrapolatedPressureTerm>, DynamicPressureTerm>;
-  template <class... T>
-  struct List {};
   using Lagged = TermIf<kFused, LaggedGradientTerm>;
   using Shifting = TermIf<Extras && Xsph, ShiftingTerm>;
   using FluidTerms =
-      List<Lagged, TermIf<kMany, InterfaceTerm>, TermIf<Xsph, TensileTerm>, PressureTerm, Laminar,
-           TermIf<Fused == FusedSums::StrainConc, ConcentrationTerm>, ArtificialViscosityTerm,
-           RadialForce, ParticleStressTerm, ContinuityTerm, DensityDiffusionTerm<kMany>, Shifting,
-           TermIf<Xsph, XsphTerm>>;
-  using RepulsiveWallTerms =
-      List<Lagged, Shifting, RepulsiveForceTerm, WallViscosityTerm, Laminar, ParticleStressTerm>;
-  using ExtrapolatedWallTerms =
-      List<Lagged, Shifting, TermIf<Extras, ExtrapolatedPressureTerm>, Laminar, ParticleStressTerm>;
+      TermList<Lagged, TermIf<kMany, InterfaceTerm>, TermIf<Xsph, TensileTerm>, PressureTerm,
+               Laminar, TermIf<Fused == FusedSums::StrainConc, ConcentrationTerm>,
+               ArtificialViscosityTerm, RadialForce, ParticleStressTerm, ContinuityTerm,
+               DensityDiffusionTerm<kMany>, Shifting, TermIf<Xsph, XsphTerm>>;
+  using RepulsiveWallTerms = TermList<Lagged, Shifting, RepulsiveForceTerm, WallViscosityTerm,
+                                      Laminar, ParticleStressTerm>;
+  using ExtrapolatedWallTerms = TermList<Lagged, Shifting, TermIf<Extras, ExtrapolatedPressureTerm>,
+                                         Laminar, ParticleStressTerm>;
   using DynamicWallTerms =
-      List<Lagged, Shifting, DynamicPressureTerm, ContinuityTerm, Laminar, ParticleStressTerm>;
+      TermList<Lagged, Shifting, DynamicPressureTerm, ContinuityTerm, Laminar, ParticleStressTerm>;
+  using Terms = TermsOf<FluidTerms, RepulsiveWallTerms, ExtrapolatedWallTerms, DynamicWallTerms>;
 
   const Particles& p;
   const std::vector<PhaseData>& phases;
@@ -402,7 +395,7 @@ struct ForcePass {
     aj.a -= s.f * s.mi;  // r_ji = -r_ij
   }
   template <class St, class A, class L, class... T>
-  [[gnu::always_inline]] void fold_fluid(St& s, A& ai, L& li, A& aj, List<T...>) const {
+  [[gnu::always_inline]] void fold_fluid(St& s, A& ai, L& li, A& aj, TermList<T...>) const {
     (term<T>().fluid(s, ai, li, aj), ...);
   }
 
@@ -442,7 +435,7 @@ struct ForcePass {
     }
   }
   template <class... T>
-  [[gnu::always_inline]] void fold_wall(const WallPair& w, Acc& a, Local& l, List<T...>) const {
+  [[gnu::always_inline]] void fold_wall(const WallPair& w, Acc& a, Local& l, TermList<T...>) const {
     (term<T>().wall(w, a, l), ...);
   }
 

@@ -10,6 +10,8 @@
 #pragma once
 #include <cmath>
 #include <cstddef>
+#include <tuple>
+#include <type_traits>
 
 #include "core/pair_loop.hpp"
 #include "core/particles.hpp"
@@ -92,5 +94,26 @@ struct Absent {
 };
 template <bool On, class T>
 using TermIf = std::conditional_t<On, T, Absent<T>>;
+
+// A class's term list, and the terms of several classes, each once in the order of first use:
+// the pass holds one of each (TermsOf<FluidTerms, WallTerms...> = std::tuple<...>).
+template <class... T>
+struct TermList {};
+template <class Tuple, class... Lists>
+struct TermUnion {
+  using type = Tuple;
+};
+template <class... U, class T, class... Rest, class... Lists>
+struct TermUnion<std::tuple<U...>, TermList<T, Rest...>, Lists...> {
+  using With =
+      std::conditional_t<(std::is_same_v<U, T> || ...), std::tuple<U...>, std::tuple<U..., T>>;
+  using type = typename TermUnion<With, TermList<Rest...>, Lists...>::type;
+};
+template <class... U, class... Lists>
+struct TermUnion<std::tuple<U...>, TermList<>, Lists...> {
+  using type = typename TermUnion<std::tuple<U...>, Lists...>::type;
+};
+template <class... Lists>
+using TermsOf = typename TermUnion<std::tuple<>, Lists...>::type;
 
 }  // namespace sedsph
