@@ -14,6 +14,12 @@
 
 using namespace sedsph;
 
+// The pass's terms are its class lists' terms, each once, in the order of first use.
+static_assert(std::is_same_v<TermsOf<TermList<PressureTerm, XsphTerm>,
+                                     TermList<XsphTerm, Absent<TensileTerm>, PressureTerm>>,
+                             std::tuple<PressureTerm, XsphTerm, Absent<TensileTerm>>>);
+static_assert(std::is_same_v<TermsOf<TermList<>, TermList<RadialForce>>, std::tuple<RadialForce>>);
+
 namespace {
 
 // Water beside sand in a walled tank, with the boundary and numerical options given.
