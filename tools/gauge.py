@@ -10,21 +10,20 @@ in the gauge's SI units. The computed series is interpolated linearly at the mea
 it covers (dry rows left out); printed: the mean absolute, RMS and largest error, and both
 series' peaks, over [T0, T1]."""
 import argparse
+import os
 import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sedsph_io  # noqa: E402
+
 
 def read(path, column=None):
-    rows = [line.strip().split(",") for line in open(path) if line.strip() and not line.startswith("#")]
-    head, body = rows[0], rows[1:]
+    head, d = sedsph_io.read_table(path)
     k = head.index(column) if column in head else 1
-    t, v = [], []
-    for r in body:
-        if len(r) > k and r[k] != "dry":
-            t.append(float(r[0]))
-            v.append(float(r[k]))
-    return np.array(t), np.array(v), head[k]
+    ok = np.isfinite(d[:, k])  # (dry rows left out)
+    return d[ok, 0], d[ok, k], head[k]
 
 
 def main():

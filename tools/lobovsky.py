@@ -32,17 +32,14 @@ ARRIVAL_TOL, MAE_TOL = 0.03, 0.15
 
 
 def measured(name):
-    rows = [line.strip().split(",") for line in open(DATA.format(name)) if line.strip() and not line.startswith("#")]
-    d = np.array([[float(v) for v in r] for r in rows[1:]])
+    d = sedsph_io.read_table(DATA.format(name))[1]
     return d[:, 0], d[:, 1]
 
 
 def computed(run, name):
     """(t sqrt(g/H), p / (rho g H)) of a gauge; dry rows as 0 (no water on the sensor)."""
-    rows = [line.strip().split(",") for line in open(os.path.join(run, "gauges", name + ".csv"))][1:]
-    t = np.array([float(r[0]) for r in rows])
-    p = np.array([0.0 if r[1] == "dry" else float(r[1]) for r in rows])
-    return t * np.sqrt(G / H), p / (RHO * G * H)
+    d = sedsph_io.read_table(os.path.join(run, "gauges", name + ".csv"))[1]
+    return d[:, 0] * np.sqrt(G / H), np.nan_to_num(d[:, 1], nan=0.0) / (RHO * G * H)
 
 
 def impact_time(T, P):

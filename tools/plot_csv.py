@@ -5,9 +5,13 @@
 
 Prints each column's mean and range over [T0, T1] ("dry" rows left out); --out draws them."""
 import argparse
+import os
 import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import sedsph_io  # noqa: E402
 
 
 def main():
@@ -18,12 +22,10 @@ def main():
     ap.add_argument("--from", dest="t0", type=float, default=-np.inf)
     ap.add_argument("--to", dest="t1", type=float, default=np.inf)
     a = ap.parse_args()
-    head = open(a.file).readline().strip().split(",")
+    head, d = sedsph_io.read_table(a.file)
     missing = [c for c in a.columns if c not in head]
     if missing:
         sys.exit(f"{a.file} has no column {', '.join(missing)} (it has: {', '.join(head)})")
-    d = np.genfromtxt(a.file, delimiter=",", skip_header=1, missing_values="dry", filling_values=np.nan)
-    d = np.atleast_2d(d)
     t = d[:, 0]
     sel = (t >= a.t0) & (t <= a.t1)
     for c in a.columns:

@@ -45,6 +45,20 @@ def read_profile(path):
     return t, {n: data[:, k] for k, n in enumerate(names)}
 
 
+def read_table(path):
+    """A CSV of a gauge (gauges/NAME.csv, forces.csv) or of measured data: lines starting with '#'
+    are comments, the first other line the header; the rows as a float array, "dry" (and a
+    missing value of a short row) as NaN. Returns (header, array)."""
+    rows = [line.strip().split(",") for line in open(path) if line.strip() and not line.startswith("#")]
+    head = rows[0]
+    d = np.full((len(rows) - 1, len(head)), np.nan)
+    for i, r in enumerate(rows[1:]):
+        for k, v in enumerate(r[:len(head)]):
+            if v not in ("dry", ""):
+                d[i, k] = float(v)
+    return head, d
+
+
 def write_results(path, **fields):
     """A results file of docs/results/ (JSON, written atomically): the fields, with the date and the
     commit of the checkout they were measured in, as tools/doc_tables.py prints them."""

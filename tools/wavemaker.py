@@ -69,8 +69,7 @@ def compare(a):
              "wavelength_m": 2 * math.pi / k, "gauges": []}
         for path in sorted(glob.glob(os.path.join(run, "gauges", "G*.csv"))):
             name = os.path.basename(path)[:-4]
-            head = open(path).readline().strip().split(",")
-            d = np.genfromtxt(path, delimiter=",", skip_header=1, missing_values="dry", filling_values=np.nan)
+            head, d = sedsph_io.read_table(path)
             t, eta = d[:, 0], d[:, head.index("elevation")]
             ok = np.isfinite(eta)
             hs = wave_heights(t[ok], eta[ok], a.t0, a.t1)
