@@ -49,7 +49,7 @@ find_package(Boost REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 if(SEDSPH_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(SEDSPH_TSAN)
@@ -69,8 +69,7 @@ add_library(sedsph_lib STATIC ${SEDSPH_SOURCES})
 # The implicit solve writes each of its fused multiply-adds (std::fma): the compiler adds none.
 set_source_files_properties(src/solver/implicit_viscosity.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(sedsph_lib PUBLIC src)
-target_compile_definitions(sedsph_lib PUBLIC SEDSPH_VERSION="${PROJECT_VERSION}"
-  SEDSPH_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(sedsph_lib PUBLIC SEDSPH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sedsph_lib PUBLIC OpenMP::OpenMP_CXX tomlplusplus::tomlplusplus Boost::headers)
 
 add_executable(sedsph src/app/main.cpp)
@@ -81,6 +80,17 @@ if(SEDSPH_FUZZ)
   target_link_libraries(fuzz_case_parser PRIVATE sedsph_lib)
   target_link_options(fuzz_case_parser PRIVATE -fsanitize=fuzzer)
 endif()
+
+# `cmake --install build --prefix P` (or `make install PREFIX=P`): P/bin/sedsph and P/bin/sedsph-tools
+# (the post-processing tools behind one command), and in P/share/sedsph the tools, the cases,
+# the peers' comparison cases, the reference data and the documents.
+install(TARGETS sedsph RUNTIME DESTINATION bin)
+install(PROGRAMS tools/sedsph_tools.py DESTINATION bin RENAME sedsph-tools)
+install(DIRECTORY tools/ DESTINATION share/sedsph/tools FILES_MATCHING PATTERN "*.py"
+        PATTERN "__pycache__" EXCLUDE)
+install(DIRECTORY cases data docs DESTINATION share/sedsph)
+install(DIRECTORY bench/cases DESTINATION share/sedsph/bench)
+install(FILES README.md DESTINATION share/sedsph)
 
 enable_testing()
 add_subdirectory(tests)

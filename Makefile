@@ -11,7 +11,9 @@ DEFAULT_CASE := cases/granular_collapse.toml
 SANITIZER_PACKAGES := clang libclang-rt-14-dev libomp-14-dev
 FUZZ_SECONDS ?= 60
 
-.PHONY: all deps deps-sanitizers build run test casefile format validate validate-full bench bench-full check-asan check-tsan fuzz clean
+PREFIX ?= /usr/local
+
+.PHONY: all deps deps-sanitizers configure build build-program install run test casefile format validate validate-full bench bench-full check-asan check-tsan fuzz clean
 
 all: build
 
@@ -31,12 +33,23 @@ deps:
 deps-sanitizers: deps
 	@$(MAKE) --no-print-directory deps DEB_PACKAGES="$(SANITIZER_PACKAGES)"
 
-build: deps
+configure: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+
+# Everything: the program, the tests and the benchmarks.
+build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
+# The program alone (what `make run` and `make install` need).
+build-program: configure
+	cmake --build $(BUILD) -j $(JOBS) --target sedsph
+
+# PREFIX/bin/sedsph and sedsph-tools, PREFIX/share/sedsph/{cases,data,docs,tools}.
+install: build-program
+	cmake --install $(BUILD) --prefix $(PREFIX)
+
 # The default case, its analysis and figures.
-run: build
+run: build-program
 	$(BUILD)/sedsph run $(DEFAULT_CASE) --out runs/default --force
 	$(PY) tools/analyze_collapse.py runs/default
 
@@ -82,10 +95,14 @@ bench-full: build
 	  --only sphysics_case1 dsph_val2d granular_collapse
 	$(PY) tools/doc_tables.py
 
+# The unit tests under AddressSanitizer + UBSan (any report fails them); .ci/run runs it before
+# `make test`. (-O0: at -O1 GCC takes over ten minutes on the force pass's templates.)
 check-asan: deps
-	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DSEDSPH_SANITIZE=ON -DSEDSPH_BENCH=OFF
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug \
+	  -DSEDSPH_SANITIZE=ON -DSEDSPH_BENCH=OFF
 	cmake --build build-asan -j $(JOBS) --target unit_tests
-	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 build-asan/tests/unit_tests
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	  OMP_NUM_THREADS=2 build-asan/tests/unit_tests
 
 # ThreadSanitizer over the OpenMP loops: clang with LLVM's OpenMP and its Archer tool, which tells
 # TSan about OpenMP's synchronisation (GCC's libgomp is not instrumented and gives false reports).

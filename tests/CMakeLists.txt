@@ -15,7 +15,7 @@ foreach(src ${VALIDATION_SOURCES})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE sedsph_lib GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE SEDSPH_CASES_DIR="${CMAKE_SOURCE_DIR}/cases"
-    SEDSPH_DATA_DIR="${CMAKE_SOURCE_DIR}/../shared/data" SEDSPH_REPO_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+    SEDSPH_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
   add_test(NAME validation_${name} COMMAND ${name})
 endforeach()
 
@@ -52,6 +52,13 @@ add_test(NAME validation_sphysics2d_front COMMAND /usr/bin/python3 ${CMAKE_CURRE
 # The same input and thread count give the same outputs, byte for byte (three runs on two threads).
 add_test(NAME repeatable_runs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_repeatable.py
          $<TARGET_FILE:sedsph> ${CMAKE_SOURCE_DIR})
+# An installed copy (cmake --install into a temporary prefix) runs a case and a tool from another
+# directory; the repository stands alone (no file names a folder beside it, every data file has
+# its provenance header and is listed in data/README.md).
+add_test(NAME install_tree COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_install.py
+         ${CMAKE_BINARY_DIR})
+add_test(NAME standalone_repository COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_standalone.py
+         ${CMAKE_SOURCE_DIR})
 # Formatting: every C++ file as clang-format leaves it (.clang-format; `make format` applies it).
 find_program(SEDSPH_CLANG_FORMAT clang-format REQUIRED)
 file(GLOB_RECURSE SEDSPH_CXX_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp ${CMAKE_SOURCE_DIR}/src/*.hpp

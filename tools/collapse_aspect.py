@@ -10,7 +10,7 @@ column is released as the a = 0.6 case is (the gate clears h0 in 0.7 t*, t* = sq
   collapse_aspect.py table DIR [--json OUT] [--figure PNG]
       per run: the run-out (L_inf - l0)/l0, H_inf/l0 and the front's stop time in t*; against
       the published linear law (L_inf - l0)/l0 = lambda a with lambda = 1.0-1.8 below a = 2
-      (Lube et al. 2005, Lajeunesse et al. 2005: the range of ../shared/docs/REFERENCES.md),
+      (Lube et al. 2005, Lajeunesse et al. 2005: the range of docs/REFERENCES.md),
       and the exponents of the large-a laws, a^(2/3) for the run-out and a^(1/3) for
       H_inf/l0, fitted over a >= 3 (run-out) and a >= 1 (height).
 
@@ -166,7 +166,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
     p = sub.add_parser("run")
-    p.add_argument("--sedsph", required=True)
+    p.add_argument("--sedsph", default=sedsph_io.find_sedsph())
     p.add_argument("--out", required=True)
     p.add_argument("--aspects", type=float, nargs="+", default=[0.5, 1, 2, 3, 4, 6, 8])
     p.add_argument("--dx", type=float, default=0.004)

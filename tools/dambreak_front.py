@@ -5,7 +5,7 @@
 Reads front_x from RUN_DIR/series.csv and measures the front from the column's back face x0
 (the wall's surface: by default the first fluid block's min x in RUN_DIR/config.toml, which
 the walls' boundary particles hold at dx/2 from them), so z/L = (front_x - x0)/L is 1 at t = 0.
-Interpolates it at the data's T = t sqrt(2g/L) and prints, against the experiment (the issue's
+Interpolates it at the data's T = t sqrt(2g/L) and prints, against the experiment (the
 criterion: mean absolute error <= 0.1) and against the authors' own MPS computation of the same
 flow (data/koshizuka_oka_1996_mps_front.csv), the table and the mean absolute error. Writes
 RUN_DIR/analysis/front_ko.csv and front_ko.png."""
@@ -48,8 +48,7 @@ def main():
     ap.add_argument("--L", type=float, default=0.146, help="column width (m)")
     ap.add_argument("--x0", type=float, default=None,
                     help="back face of the column (m); default: fluid block 0's min x in RUN_DIR/config.toml")
-    ap.add_argument("--data", default=os.path.join(HERE, "..", "..", "shared", "data",
-                                                   "koshizuka_oka_1996_dambreak_front.csv"))
+    ap.add_argument("--data", default=os.path.join(HERE, "..", "data", "koshizuka_oka_1996_dambreak_front.csv"))
     ap.add_argument("--mps", default=os.path.join(HERE, "..", "data", "koshizuka_oka_1996_mps_front.csv"))
     a = ap.parse_args()
     x0 = a.x0

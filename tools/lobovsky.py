@@ -23,7 +23,7 @@ sys.path.insert(0, os.path.join(SRC, "tools"))
 import sedsph_io  # noqa: E402
 
 CASE = os.path.join(SRC, "cases", "lobovsky_dambreak.toml")
-DATA = os.path.join(SRC, "..", "shared", "data", "lobovsky2014_H300_{}.csv")
+DATA = os.path.join(SRC, "data", "lobovsky2014_H300_{}.csv")
 GAUGES = ("P1", "P3", "P4")
 H, G, RHO = 0.3, 9.81, 1000.0
 IMPACT = 0.2         # p / (rho g H) that marks the impact

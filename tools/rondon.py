@@ -27,7 +27,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import sedsph_io  # noqa: E402
 
 SRC = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-DATA = os.path.join(SRC, "..", "shared", "data", "rondon2011_submerged_collapse_front.csv")
+DATA = os.path.join(SRC, "data", "rondon2011_submerged_collapse_front.csv")
 L0_CM = 6.0
 SERIES = {"dense": "dense_L6H4.2", "loose": "loose_L6H4.8"}
 

@@ -46,16 +46,19 @@ def read_profile(path):
 
 
 def read_table(path):
-    """A CSV of a gauge (gauges/NAME.csv, forces.csv) or of measured data: lines starting with '#'
-    are comments, the first other line the header; the rows as a float array, "dry" (and a
-    missing value of a short row) as NaN. Returns (header, array)."""
+    """A CSV of a run (series.csv, forces.csv, gauges/NAME.csv) or of measured data: lines
+    starting with '#' are comments, the first other line the header; the rows as a float array,
+    "dry", a word (series.csv's dt_limit) and a missing value of a short row as NaN. Returns
+    (header, array)."""
     rows = [line.strip().split(",") for line in open(path) if line.strip() and not line.startswith("#")]
     head = rows[0]
     d = np.full((len(rows) - 1, len(head)), np.nan)
     for i, r in enumerate(rows[1:]):
         for k, v in enumerate(r[:len(head)]):
-            if v not in ("dry", ""):
+            try:
                 d[i, k] = float(v)
+            except ValueError:
+                pass  # (dry, empty, or a word)
     return head, d
 
 
@@ -73,17 +76,31 @@ def write_results(path, **fields):
     os.replace(path + ".tmp", path)
 
 
+def find_sedsph():
+    """The sedsph program the tools run: $SEDSPH if set, else the installed one beside these tools
+    (PREFIX/share/sedsph/tools -> PREFIX/bin/sedsph), else the source tree's build/sedsph, else
+    the first sedsph on PATH."""
+    import shutil
+    here = os.path.dirname(os.path.abspath(__file__))
+    if os.environ.get("SEDSPH"):
+        return os.environ["SEDSPH"]
+    for cand in (os.path.join(here, "..", "..", "..", "bin", "sedsph"),
+                 os.path.join(here, "..", "build", "sedsph")):
+        if os.path.isfile(cand) and os.access(cand, os.X_OK):
+            return os.path.normpath(cand)
+    return shutil.which("sedsph") or "sedsph"
+
+
 def resolution_cli(doc, dx, out):
     """The command line of a tool that runs a case at several dx (`run`) and compares the runs
     (`compare RUN ...`): the parser, and the compare subcommand's parser for its own options."""
     import argparse
-    src = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="cmd", required=True)
     r = sub.add_parser("run")
-    r.add_argument("--sedsph", default=os.path.join(src, "build", "sedsph"))
+    r.add_argument("--sedsph", default=find_sedsph(), help="the program (default: sedsph_io.find_sedsph)")
     r.add_argument("--dx", type=float, nargs="+", default=dx)
-    r.add_argument("--out", default=os.path.join(src, "runs", out))
+    r.add_argument("--out", default=os.path.join("runs", out), help="the runs' folder (default: %(default)s)")
     r.add_argument("--threads", type=int)
     c = sub.add_parser("compare")
     c.add_argument("runs", nargs="+")

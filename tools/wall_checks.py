@@ -13,7 +13,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import sedsph_io  # noqa: E402
 
-SPH_DATA = os.path.join(HERE, "..", "..", "shared", "data", "sphysics2d_case1_front.csv")
+SPH_DATA = os.path.join(HERE, "..", "data", "sphysics2d_case1_front.csv")
 
 
 def reference_front(path=SPH_DATA):

@@ -84,7 +84,7 @@ const Table<Config> kNumerics = [] {
                  "Monaghan's (2000) tensile correction as SPHysics2D applies it with its cubic "
                  "spline and Wendland kernels: (R_i + R_j)(W/W(Δp))⁴ added to P_i/ρ_i² + "
                  "P_j/ρ_j², R = 0.01 P/ρ² for P > 0 and 0.2 |P|/ρ² otherwise, Δp = h/1.5 (cubic) "
-                 "or h/2 (Wendland); fluid pairs only. Not in MODEL.md"),
+                 "or h/2 (Wendland); fluid pairs only (MODEL.md M-18)"),
       number<C>("shifting", &C::shifting, "–", 0.0, {0, 10},
                 "particle shifting coefficient A of Lind et al. (2012) (0: off): each step moves "
                 "a fluid particle by −A h |u_i| Δt ∇C_i, with ∇C_i = Σ_j V_j (1 + 0.2 "
@@ -216,7 +216,7 @@ const Table<Config> kBoundary = [] {
       number<C>("wall_viscosity", &C::wall_viscosity, "m²/s", 0.0, {0, 1e3},
                 "SPHysics2D's wall viscosity of its repulsive walls (0: off): V_i ν_w (r·∇W)/(r² "
                 "+ ι²) u_ij on the fluid particle, from the wall particles that carry the "
-                "repulsive force (SPHysics2D's Case1: 1e-5). Not in MODEL.md"),
+                "repulsive force (SPHysics2D's Case1: 1e-5; MODEL.md M-36)"),
       boolean<C>("no_slip", &C::no_slip, true, "default of `wall.no_slip`"),
       boolean<C>("wall_shear", &C::wall_shear, false,
                  "no-slip wall particles also enter the velocity gradient (with Morris's "

@@ -40,7 +40,7 @@ inline auto laminar_factor(auto mj, auto nu_ij, auto inv_rho_sum, auto r2, auto 
 }
 
 // Monaghan's (2000) tensile correction, as SPHysics2D codes it for its cubic spline and Wendland
-// kernels (not in MODEL.md): (R_i + R_j) f^4 added to P_i/rho_i^2 + P_j/rho_j^2, with
+// kernels (MODEL.md M-18): (R_i + R_j) f^4 added to P_i/rho_i^2 + P_j/rho_j^2, with
 // f = W_ij/W(dp) and R_i = 0.01 P_i/rho_i^2 for P_i > 0, 0.2 |P_i|/rho_i^2 otherwise.
 inline double tensile_coefficient(double p_rho2) {
   return p_rho2 > 0 ? 0.01 * p_rho2 : 0.2 * std::fabs(p_rho2);
@@ -55,7 +55,7 @@ inline double tensile_spacing(KernelType k) {
   return k == KernelType::WendlandC2 ? 0.5 : 1.0 / 1.5;
 }
 
-// SPHysics2D's wall viscosity of its repulsive walls (celij_BC_Monaghan_2D.f, not in MODEL.md):
+// SPHysics2D's wall viscosity of its repulsive walls (celij_BC_Monaghan_2D.f; MODEL.md M-36):
 // V_i nu_w (r_ij . grad W)/(r^2 + eta^2) u_ij on the fluid particle, the factor of u_ij.
 inline double wall_viscosity_factor(double Vi, double nu_w, double r2, double F, double inv_r2e) {
   return Vi * nu_w * r2 * F * inv_r2e;

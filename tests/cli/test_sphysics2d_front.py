@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """SPHysics2D's Case1 (bench/cases/dambreak_sphysics_case1.toml: its lattice, options and
-repulsive walls) against SPHysics2D's own run of it, ../shared/data/sphysics2d_case1_front.csv
+repulsive walls) against SPHysics2D's own run of it, data/sphysics2d_case1_front.csv
 (the largest x of a fluid particle every 0.02 s to 0.68 s, single-precision positions).
 Asserted: within 0.1 % up to 0.20 s, where the front does not yet depend on round-off
 (SPHysics2D's own single- and double-precision runs agree to 0.005 % there; the guide's walls

@@ -131,7 +131,7 @@ double terzaghi_error(double dx) {
   Simulation sim(terzaghi_case(dx));
   Particles& p = sim.particles();
   const double H = 0.2, p0 = 100.0;
-  const Params& q = phase_data(sim.config())[1].pore;
+  const Params q = phase_data(sim.config())[1].pore;  // a copy: the vector is a temporary
   // p' = -p_e < 0 (weightless): alpha = a/(phi sigma0), a constant
   const double cv = mobility(0.6, q) / compressibility(0.6, 0.0, q);
   for (std::size_t i = 0; i < p.size(); ++i)
