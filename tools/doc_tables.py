@@ -9,7 +9,8 @@ Results files in docs/results/: validation.json (tools/validate.py), bench.json 
 bench_full.json (bench/run_cases.py), options.json (bench/options.py), approximations.json
 (bench/approximations.py), collapse_aspect.json (tools/collapse_aspect.py), rondon.json and
 rondon_pore_pressure.json (tools/rondon.py), lobovsky.json (tools/lobovsky.py), wavemaker.json
-(tools/wavemaker.py); the peers' times in bench/peers.json."""
+(tools/wavemaker.py), standing_wave_study.json (tools/standing_wave.py); the peers' times in
+bench/peers.json."""
 import json
 import os
 import re
@@ -44,6 +45,8 @@ META = {
                   "fixed-bed RSM ≤ 0.1; masses to 1e-12; sand ≤ 2 dx above the water", "spinewine-dam-break"),
     "spinewine_dx0.005": ("Spinewine dam break, dx = 0.005 m", "no measured profiles here; conservation",
                           "masses to 1e-12, no escape, sand ≤ 2 dx above the water", "spinewine-dam-break"),
+    "standing_wave": ("Standing wave: damping", "linear theory, exp(−2 ν_eff k² t) (Lamb §348)",
+                      "decay rate within 30 % of the theory's at H/dx ≥ 10", "standing-wave-damping"),
 }
 
 
@@ -275,6 +278,21 @@ def wavemaker_table(wm):
             + f"Measured on {wm['measured_on']}, commit {wm['commit']}.")
 
 
+def standing_wave_study_table(sw):
+    if not sw:
+        return "not measured yet: `tools/standing_wave.py study` (the commands below)"
+    rows = [[r["label"], f"{1000 * r['dx']:g} mm ({r['height_over_dx']:.0f})",
+             f"{r['kernel'].replace('_', ' ')}, {r['h_factor']:g} dx", f"{r['alpha']:g}", r["density_diffusion"],
+             f"{r['rate_per_s']:.4f} ({100 * r['loss_per_period']:.1f} %)",
+             f"{r['theory_rate_per_s']:.4f} ({100 * r['theory_loss_per_period']:.2f} %)",
+             f"{r['ratio']:.2f}" if r["theory_rate_per_s"] > 1e-3 else "– (ν alone)",
+             f"{r['period_s'] / r['theory_period_s'] - 1:+.1%}"] for r in sw["results"]]
+    return (table(["run", "dx (H/dx)", "kernel, h", "α", "δ-diffusion", "decay rate, 1/s (a period)",
+                   "theory 2ν_eff k² (a period)", "ratio", "period vs theory"], rows)
+            + f"\n\nPeaks fitted from t = {sw['window_s'][0]:g} s to the run's end; criterion: the ratio "
+            + f"within 1 ± 0.3 at H/dx ≥ 10. Measured on {sw['measured_on']}, commit {sw['commit']}.")
+
+
 def profile_table(full, case):
     r1, r2 = find(full, case, 1), find(full, case, 2)
     if not (r1 and r2):
@@ -305,6 +323,7 @@ def generated():
     tables["rondon_pore_pressure"] = rondon_pore_table(load("rondon_pore_pressure.json"))
     tables["lobovsky"] = lobovsky_table(load("lobovsky.json"))
     tables["wavemaker"] = wavemaker_table(load("wavemaker.json"))
+    tables["standing_wave_study"] = standing_wave_study_table(load("standing_wave_study.json"))
     for case in ("sphysics_case1", "dsph_val2d"):
         tables[f"profile_{case}"] = profile_table(full, case)
     return tables

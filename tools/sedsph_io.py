@@ -102,10 +102,13 @@ def resolution_cli(doc, dx, out):
     r.add_argument("--dx", type=float, nargs="+", default=dx)
     r.add_argument("--out", default=os.path.join("runs", out), help="the runs' folder (default: %(default)s)")
     r.add_argument("--threads", type=int)
+    r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="a further --set for every run (repeatable)")
     c = sub.add_parser("compare")
     c.add_argument("runs", nargs="+")
     c.add_argument("--figure")
     c.add_argument("--json")
+    ap.subcommands = sub  # (a tool adds its own subcommands to it)
     return ap, c
 
 
@@ -115,7 +118,7 @@ def run_at_dx(a, case, dx, sets):
     import subprocess
     cmd = [a.sedsph, "run", case, "--out", os.path.join(a.out, f"dx_{dx:g}"), "--force", "--quiet",
            "--set", f"numerics.dx={dx}"]
-    for s in sets:
+    for s in list(sets) + list(getattr(a, "set", None) or []):
         cmd += ["--set", s]
     cmd += ["--threads", str(a.threads)] if a.threads else []
     print(" ".join(cmd), flush=True)

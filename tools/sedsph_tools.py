@@ -25,6 +25,7 @@ TOOLS = {
     "rondon": "rondon.py",
     "lobovsky": "lobovsky.py",
     "wavemaker": "wavemaker.py",
+    "standing-wave": "standing_wave.py",
     "wall-checks": "wall_checks.py",
 }
 

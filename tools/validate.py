@@ -275,6 +275,29 @@ def still_water_bed(r):
             "measured": f"{move:.2f} mm bed movement", "met": ok}
 
 
+def standing_wave(r):
+    """The standing wave as shipped at dx = 0.02 and 0.01 m (H/dx = 5, 10) over five periods."""
+    rows, res = [], []
+    for dx in (0.02, 0.01):
+        e = dx / 2
+        run = r.run(f"standing_wave_dx{dx:g}", "standing_wave.toml",
+                    [f"numerics.dx={dx}", "run.end_time=6", "run.output_interval=1",
+                     f"wall.0.points=[[{-e},0.9],[{-e},{-e}],[{1 + e},{-e}],[{1 + e},0.9]]"])
+        out = os.path.join(run, "standing_wave.json")
+        r.tool(os.path.join(HERE, "standing_wave.py"), "compare", run, "--json", out,
+               *(["--figure", os.path.join(FIGURES, "standing_wave.png")] if dx == 0.01 else []))
+        x = json.load(open(out))["results"][0]
+        res.append(x)
+        rows.append([f"{1000 * dx:g} mm", f"{x['height_over_dx']:.1f}", f"{x['rate_per_s']:.4f} ({100 * x['loss_per_period']:.1f} %)",
+                     f"{x['theory_rate_per_s']:.4f} ({100 * x['theory_loss_per_period']:.2f} %)", f"{x['ratio']:.2f}",
+                     f"{x['period_s']:.4f} s ({x['period_s'] / x['theory_period_s'] - 1:+.1%})"])
+    fine = res[-1]
+    return {"columns": ["dx", "H/dx", "decay rate, 1/s (a period)", "theory 2ν_eff k² (a period)", "ratio",
+                        f"period (theory {fine['theory_period_s']:.4f} s)"],
+            "rows": rows, "measured": f"{fine['ratio']:.2f}× the theory's rate at H/dx = {fine['height_over_dx']:.0f}",
+            "met": abs(fine["ratio"] - 1) <= 0.3}
+
+
 def spinewine(r):
     ok, text = r.gtest("test_spinewine")
     rows = []
@@ -325,6 +348,7 @@ REGISTRY = [
     ("granular_collapse_dx0.001", granular_collapse_fine, True), ("bingham_channel", bingham_channel, False),
     ("bingham_channel_30_40", bingham_channel_fine, True), ("still_water_bed", still_water_bed, False),
     ("spinewine", spinewine, False), ("spinewine_dx0.005", spinewine_fine, True),
+    ("standing_wave", standing_wave, False),
 ]
 
 
