@@ -280,17 +280,12 @@ def wavemaker_table(wm):
 
 def standing_wave_study_table(sw):
     if not sw:
-        return "not measured yet: `tools/standing_wave.py study` (the commands below)"
-    rows = [[r["label"], f"{1000 * r['dx']:g} mm ({r['height_over_dx']:.0f})",
-             f"{r['kernel'].replace('_', ' ')}, {r['h_factor']:g} dx", f"{r['alpha']:g}", r["density_diffusion"],
-             f"{r['rate_per_s']:.4f} ({100 * r['loss_per_period']:.1f} %)",
-             f"{r['theory_rate_per_s']:.4f} ({100 * r['theory_loss_per_period']:.2f} %)",
-             f"{r['ratio']:.2f}" if r["theory_rate_per_s"] > 1e-3 else "– (ν alone)",
-             f"{r['period_s'] / r['theory_period_s'] - 1:+.1%}"] for r in sw["results"]]
-    return (table(["run", "dx (H/dx)", "kernel, h", "α", "δ-diffusion", "decay rate, 1/s (a period)",
-                   "theory 2ν_eff k² (a period)", "ratio", "period vs theory"], rows)
-            + f"\n\nPeaks fitted from t = {sw['window_s'][0]:g} s to the run's end; criterion: the ratio "
-            + f"within 1 ± 0.3 at H/dx ≥ 10. Measured on {sw['measured_on']}, commit {sw['commit']}.")
+        return "not measured yet: `tools/standing_wave.py study` (the commands above)"
+    rows = [[r["label"], f"{r['rate_per_s']:.4f} ({100 * r['loss_per_period']:.1f} %)",
+             f"{r['theory_rate_per_s']:.4f}", f"{r['ratio']:.2f}" if r["theory_rate_per_s"] > 1e-3 else "– (ν alone)"]
+            for r in sw["results"]]
+    return (table(["run (dx = 20 mm)", "decay, 1/s (a period)", "theory 2ν_eff k²", "ratio"], rows)
+            + f"\n\nMeasured on {sw['measured_on']}, commit {sw['commit']}.")
 
 
 def profile_table(full, case):

@@ -4,9 +4,9 @@
   sedsph-tools                      list the tools
   sedsph-tools TOOL [ARGS...]       run one (sedsph-tools TOOL --help for its options)
 
-Installed as PREFIX/bin/sedsph-tools, it runs the tools of PREFIX/share/sedsph/tools with the
-sedsph of PREFIX/bin (exported as $SEDSPH, which the tools that run cases read); in the source
-tree, tools/sedsph_tools.py runs the tools beside it with build/sedsph. Debian's python3 only."""
+Installed as PREFIX/bin/sedsph-tools, it runs the tools of PREFIX/share/sedsph/tools, which find
+the sedsph of PREFIX/bin (sedsph_io.find_sedsph); in the source tree, tools/sedsph_tools.py runs the
+tools beside it, which find build/sedsph. Debian's python3 only."""
 import os
 import subprocess
 import sys
@@ -56,11 +56,8 @@ def main(argv):
     if name not in TOOLS:
         print(f"sedsph-tools: unknown tool '{name}'; expected one of: {', '.join(TOOLS)}", file=sys.stderr)
         return 2
-    env = dict(os.environ)
-    installed = os.path.join(os.path.dirname(os.path.realpath(__file__)), "sedsph")
-    if "SEDSPH" not in env and os.path.isfile(installed) and os.access(installed, os.X_OK):
-        env["SEDSPH"] = installed
-    return subprocess.run(["/usr/bin/python3", os.path.join(where, TOOLS[name])] + argv[2:], env=env).returncode
+    # (the tool finds the program itself: sedsph_io.find_sedsph)
+    return subprocess.run(["/usr/bin/python3", os.path.join(where, TOOLS[name])] + argv[2:]).returncode
 
 
 if __name__ == "__main__":
