@@ -43,8 +43,8 @@ add_test(NAME validation_rondon_contrast COMMAND /usr/bin/python3 ${CMAKE_CURREN
 # The Bingham channel at its own 20 across against the exact solution (about 4 min on one thread).
 add_test(NAME validation_bingham_case COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bingham_case.py
          $<TARGET_FILE:sedsph> ${CMAKE_SOURCE_DIR})
-# The standing wave at dx = 0.02 m to 4 s, with and without the artificial viscosity: its period
-# and the artificial viscosity's share of the damping against linear theory (about 70 s).
+# The standing wave at dx = 0.02 m to 4 s: its period and its decay rate against linear theory
+# (about 35 s).
 add_test(NAME validation_standing_wave COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_standing_wave.py
          $<TARGET_FILE:sedsph> ${CMAKE_SOURCE_DIR})
 # The granular layer on a slope at dx = 2 mm: at rest below both static angles, flowing above with
@@ -86,7 +86,7 @@ set_tests_properties(validation_bingham_case PROPERTIES COST 300)
 set_tests_properties(validation_test_spinewine PROPERTIES COST 200)
 set_tests_properties(validation_test_still_water_bed PROPERTIES COST 60)
 set_tests_properties(validation_sphysics2d_front PROPERTIES COST 50)
-set_tests_properties(validation_standing_wave PROPERTIES COST 60)
+set_tests_properties(validation_standing_wave PROPERTIES COST 30)
 set_tests_properties(validation_granular_incline PROPERTIES COST 60)
 get_property(SEDSPH_ALL_TESTS DIRECTORY PROPERTY TESTS)
 set_tests_properties(${SEDSPH_ALL_TESTS} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")

@@ -53,6 +53,9 @@ void add_wall(Particles& p, const WallConfig& w, std::uint16_t wall, double rho_
   if (w.closed) pts.push_back(pts.front());
   // Sample each segment at a spacing that divides it exactly; vertices are shared.
   std::vector<Vec> xs, ns;
+  // Per sample: at a right-angle corner whose layers part behind it (a tank's corner), the two
+  // segments' normals in (before, after); else zero.
+  std::vector<std::array<Vec, 2>> corner;
   const std::size_t nseg = pts.size() - 1;
   auto seg_normal = [&](std::size_t s) {
     const Vec t = (pts[s + 1] - pts[s]) * (1.0 / norm(pts[s + 1] - pts[s]));
@@ -64,10 +67,18 @@ void add_wall(Particles& p, const WallConfig& w, std::uint16_t wall, double rho_
     const Vec ns_ = seg_normal(s);
     for (int k = 0; k < n; ++k) {
       Vec nrm = ns_;
-      if (k == 0 && s > 0) nrm = seg_normal(s - 1) + ns_;  // shared vertex
-      if (k == 0 && s == 0 && w.closed) nrm = seg_normal(nseg - 1) + ns_;
+      std::array<Vec, 2> c{};
+      const bool vertex = k == 0 && (s > 0 || w.closed);
+      if (vertex) {  // shared vertex
+        const Vec before = seg_normal(s > 0 ? s - 1 : nseg - 1);
+        nrm = before + ns_;
+        // the normals turn the way of travel (left) and are perpendicular: a convex fluid corner
+        const double turn = before[0] * ns_[1] - before[1] * ns_[0];
+        if (std::fabs(dot(before, ns_)) < 1e-9 && turn > 0) c = {before, ns_};
+      }
       xs.push_back(a + (b - a) * (static_cast<double>(k) / n));
       ns.push_back(nrm * (1.0 / norm(nrm)));
+      corner.push_back(c);
     }
   }
   // The open end of a wall is sampled too, unless periodicity maps it onto the start.
@@ -77,19 +88,36 @@ void add_wall(Particles& p, const WallConfig& w, std::uint16_t wall, double rho_
   if (!w.closed && !seam) {
     xs.push_back(pts.back());
     ns.push_back(seg_normal(nseg - 1));
+    corner.emplace_back();
   }
   const double mass = rho_ref * std::pow(w.spacing, dim);
+  auto add = [&](const Vec& x, const Vec& n, double off, int layer) {
+    p.push(x, Vec{}, rho_ref, mass, Kind::Boundary, 0);
+    const std::size_t i = p.size() - 1;
+    p.layer[i] = static_cast<std::uint8_t>(layer);
+    p.no_slip[i] = w.no_slip;
+    p.wall[i] = wall;
+    p.normal[i] = n;
+    p.wall_dist[i] = off;
+    p.spacing[i] = w.spacing;
+  };
   for (int layer = 0; layer < w.layers; ++layer) {
     for (std::size_t k = 0; k < xs.size(); ++k) {
       const double off = layer * w.spacing;
-      p.push(xs[k] - ns[k] * off, Vec{}, rho_ref, mass, Kind::Boundary, 0);
-      const std::size_t i = p.size() - 1;
-      p.layer[i] = static_cast<std::uint8_t>(layer);
-      p.no_slip[i] = w.no_slip;
-      p.wall[i] = wall;
-      p.normal[i] = ns[k];
-      p.wall_dist[i] = off;
-      p.spacing[i] = w.spacing;
+      if (layer == 0 || norm(corner[k][0]) == 0) {
+        add(xs[k] - ns[k] * off, ns[k], off, layer);
+        continue;
+      }
+      // A corner's quadrant behind both walls, filled on the layers' lattice: layer l's shell
+      // holds the 2l + 1 points -(a n1 + b n2) s with max(a, b) = l, each at its distance from
+      // the corner (one particle on the mean normal left a hole that wide kernels leak through).
+      const auto [n1, n2] = corner[k];
+      for (int a = 0; a <= layer; ++a)
+        for (int b = 0; b <= layer; ++b) {
+          if (std::max(a, b) != layer) continue;
+          const Vec d = (n1 * a + n2 * b) * w.spacing;
+          add(xs[k] - d, d * (1.0 / norm(d)), norm(d), layer);
+        }
     }
   }
 }

@@ -1,11 +1,10 @@
 #!/usr/bin/python3
-"""The standing wave of cases/standing_wave.toml at dx = 0.02 m to 4 s (3.4 periods), twice: as
-shipped, and without the artificial viscosity. Linear theory (free-slip walls: Lamb §348) gives
-the period, w^2 = g k tanh(k d), and the decay rate 2 nu k^2 of a viscosity nu; the artificial
-viscosity acts like nu_a = alpha h c0 / 8 in 2-D. Checked: the period within 5 % of the theory's
-in both runs; the part of the decay that the artificial viscosity adds (the rate as shipped less
-the rate without it) within 30 % of 2 nu_a k^2 (the scheme's stated viscosity dissipates what it
-says). The whole rate against the theory's is printed (docs/VALIDATION.md: not met).
+"""The standing wave of cases/standing_wave.toml at dx = 0.02 m to 4 s (3.4 periods; H/dx =
+4.6, the coarse end of docs/VALIDATION.md's resolutions). Linear theory on free-slip walls (Lamb
+§348) gives the period, w^2 = g k tanh(k d), and the amplitude's decay rate 2 nu_eff k^2, with
+nu_eff = nu + alpha h c0 / 8 (the artificial viscosity's equivalent in 2-D). Checked: the period
+within 5 % and the decay rate within 30 % of the theory's (the scheme dissipates what its stated
+viscosity says, and no more).
 Usage: test_standing_wave.py SEDSPH SRC_DIR"""
 import os
 import subprocess
@@ -38,22 +37,15 @@ def compare(run_dir, json_path):
 
 
 with tempfile.TemporaryDirectory() as tmp:
-    shipped, inviscid = os.path.join(tmp, "shipped"), os.path.join(tmp, "alpha0")
+    shipped = os.path.join(tmp, "shipped")
     code, out = run(shipped)
     check("the shipped case runs", code == 0, out[-2000:])
-    code, out = run(inviscid, "numerics.artificial_viscosity=0")
-    check("the case without the artificial viscosity runs", code == 0, out[-2000:])
     c1, a = compare(shipped, os.path.join(tmp, "a.json"))
-    c2, b = compare(inviscid, os.path.join(tmp, "b.json"))
-    check("both runs have a decay rate", c1 == 0 and c2 == 0)
-    if a and b:
-        for r, name in ((a, "shipped"), (b, "without alpha")):
-            err = r["period_s"] / r["theory_period_s"] - 1
-            check(f"{name}: period {r['period_s']:.4f} s within 5 % of linear theory's {r['theory_period_s']:.4f} s "
-                  f"({100 * err:+.1f} %)", abs(err) <= 0.05)
-        added, theory = a["rate_per_s"] - b["rate_per_s"], a["theory_rate_per_s"] - b["theory_rate_per_s"]
-        check(f"the artificial viscosity adds {added:.4f} /s to the decay, within 30 % of 2 nu_a k^2 = {theory:.4f} /s "
-              f"({added / theory:.2f}x)", abs(added / theory - 1) <= 0.30)
-        print(f"whole decay as shipped: {a['rate_per_s']:.4f} /s, {a['ratio']:.2f}x the theory's for its viscosities "
-              f"(H/dx = {a['height_over_dx']:.1f}; docs/VALIDATION.md)")
+    check("the run has a decay rate", c1 == 0 and a is not None)
+    if a:
+        err = a["period_s"] / a["theory_period_s"] - 1
+        check(f"period {a['period_s']:.4f} s within 5 % of linear theory's {a['theory_period_s']:.4f} s "
+              f"({100 * err:+.1f} %)", abs(err) <= 0.05)
+        check(f"decay rate {a['rate_per_s']:.4f} /s within 30 % of 2 nu_eff k^2 = {a['theory_rate_per_s']:.4f} /s "
+              f"({a['ratio']:.2f}x, H/dx = {a['height_over_dx']:.1f})", abs(a["ratio"] - 1) <= 0.30)
 sys.exit(finish())

@@ -43,6 +43,14 @@ struct WallViscosityTerm {
 // and the fluid's own density (a mirror), so the pressure term of both forms reduces to
 // -V_j (P_i + P_j)/rho_i grad W: the near-wall fluid gets full kernel support; and continuity
 // with the moving wall, kept apart (ForcePass::end: walls never stretch the fluid).
+// u_ij . r_ij as the artificial viscosity sees a wall pair: on a free-slip wall only the normal
+// parts, ((u_i - u_w) . n)(r_ij . n), so that the wall takes no tangential stress (as a mirror).
+[[gnu::always_inline]] inline double wall_approach(const WallPair& w) {
+  if (w.p.no_slip[w.j]) return w.ur;
+  const Vec& n = w.p.normal[w.j];
+  return dot(w.uij, n) * dot(w.nb.rij, n);
+}
+
 struct ExtrapolatedPressureTerm {
   double alpha, h;
   template <class A, class L>
@@ -52,8 +60,8 @@ struct ExtrapolatedPressureTerm {
     const double Vj = wall_volume(p, j), F = w.nb.F;
     double fr = -Vj * (p.press[i] + p.press[j]) * w.in.inv_rho[i] * F;
     if (alpha > 0)
-      fr += pair::artificial_factor(Vj * p.rho[i], alpha, h, w.in.sound[i], w.in.inv_rho[i], w.ur,
-                                    F, w.inv_r2e);
+      fr += pair::artificial_factor(Vj * p.rho[i], alpha, h, w.in.sound[i], w.in.inv_rho[i],
+                                    wall_approach(w), F, w.inv_r2e);
     a.a += w.nb.rij * fr;
     a.x.drho_wall += p.rho[i] * Vj * w.ur * F;
   }
@@ -71,8 +79,8 @@ struct DynamicPressureTerm {
     double fr = pair::pressure_factor(p.mass[j], w.in.p_rho2[i], w.in.p_rho2[j], 0.0, F);
     if (alpha > 0) {
       const double cij = 0.5 * (w.in.sound[i] + w.in.sound[j]);
-      fr += pair::artificial_factor(p.mass[j], alpha, h, cij, 2.0 / (p.rho[i] + p.rho[j]), w.ur, F,
-                                    w.inv_r2e);
+      fr += pair::artificial_factor(p.mass[j], alpha, h, cij, 2.0 / (p.rho[i] + p.rho[j]),
+                                    wall_approach(w), F, w.inv_r2e);
     }
     a.a += w.nb.rij * fr;
   }
