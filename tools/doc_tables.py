@@ -50,6 +50,8 @@ META = {
                          "granular-flow-down-an-incline"),
     "standing_wave": ("Standing wave: damping", "linear theory, exp(−2 ν_eff k² t) (Lamb §348)",
                       "decay rate within 30 % of the theory's at H/dx ≥ 10", "standing-wave-damping"),
+    "standing_wave_dx0.005": ("Standing wave, dx = 5 mm (H/dx = 20)", "the same", "the same",
+                              "standing-wave-damping"),
 }
 
 
@@ -279,13 +281,15 @@ def lobovsky_table(lo):
         p1 = g["P1"]
         rows.append([f"{1000 * r['dx']:g} mm", f"{p1['impact']:.3f} ({100 * p1['impact_err']:+.1f} %)"]
                     + [f"{g[k]['mae']:.3f} ({g[k]['bias']:+.3f})" for k in ("P1", "P3", "P4")]
-                    + [" / ".join(f"{g[k]['peak']:.1f}" for k in ("P1", "P3", "P4"))])
+                    + [" / ".join(f"{g[k]['peak']:.1f}" for k in ("P1", "P3", "P4"))]
+                    + [" / ".join(f"{g[k]['noise']:.2f}" if "noise" in g[k] else "–" for k in ("P1", "P3", "P4"))])
     g = lo["results"][0]["gauges"]
     return (table(["dx", "impact at P1, t√(g/H) (≤ 3 %)", "P1: mean \\|error\\| (mean error)", "P3", "P4",
-                   "peaks P1 / P3 / P4"], rows)
+                   "peaks P1 / P3 / P4", "noise P1 / P3 / P4"], rows)
             + f"\n\nMeasured: impact at {g['P1']['measured_impact']:.3f}; peaks "
             + " / ".join(f"{g[k]['measured_peak']:.2f}" for k in ("P1", "P3", "P4"))
-            + f". Errors in ρgH over t√(g/H) = {lo['window'][0]:g}–{lo['window'][1]:g} (criterion ≤ 0.15). "
+            + f". Errors in ρgH over t√(g/H) = {lo['window'][0]:g}–{lo['window'][1]:g} (criterion ≤ 0.15); noise: the RMS of p "
+            + "less its 10 ms running mean there. "
             + f"Measured on {lo['measured_on']}, commit {lo['commit']}.")
 
 
@@ -306,10 +310,13 @@ def standing_wave_study_table(sw):
     if not sw:
         return "not measured yet: `tools/standing_wave.py study` (the commands above)"
     rows = [[r["label"], f"{r['rate_per_s']:.4f} ({100 * r['loss_per_period']:.1f} %)",
-             f"{r['theory_rate_per_s']:.4f}", f"{r['ratio']:.2f}" if r["theory_rate_per_s"] > 1e-3 else "– (ν alone)"]
+             f"{r['theory_rate_per_s']:.4f}", f"{r['ratio']:.2f}" if r["theory_rate_per_s"] > 1e-3 else "– (ν alone)",
+             f"{r['us_per_particle_step']:.2f}" if "us_per_particle_step" in r else "–"]
             for r in sw["results"]]
-    return (table(["run (dx = 20 mm)", "decay, 1/s (a period)", "theory 2ν_eff k²", "ratio"], rows)
-            + f"\n\nMeasured on {sw['measured_on']}, commit {sw['commit']}.")
+    return (table(["run (dx = 20 mm)", "decay, 1/s (a period)", "theory 2ν_eff k²", "ratio",
+                   "µs per particle-step"], rows)
+            + f"\n\nSingle runs on one thread, two more jobs on the two cores. Measured on {sw['measured_on']}, "
+            + f"commit {sw['commit']}.")
 
 
 def profile_table(full, case):

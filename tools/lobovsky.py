@@ -10,8 +10,9 @@ dx/2 behind the tank's faces, which stay at x = 0, 1.61 m and z = 0). compare, f
 (finest last): the impact time at P1, the first sample at which p reaches 0.2 rho g H (the same
 rule on the measured record, 2.43), against the issue's 3 %; at each gauge the mean absolute error
 over t sqrt(g/H) in [2.6, 6] (the computed record interpolated linearly at the measured times;
-dry rows read as p = 0), against 0.15, and the mean error (the bias, without the noise); the
-peaks of both records up to t sqrt(g/H) = 6."""
+dry rows read as p = 0), against 0.15, the mean error (the bias, without the noise), the noise
+(the RMS of p less its 10 ms running mean over the same window); the peaks of both records up to
+t sqrt(g/H) = 6."""
 import os
 import sys
 import tomllib
@@ -42,6 +43,16 @@ def computed(run, name):
     return d[:, 0] * np.sqrt(G / H), np.nan_to_num(d[:, 1], nan=0.0) / (RHO * G * H)
 
 
+def noise(t, P, t0, t1):
+    """RMS of p less its 10 ms running mean over t sqrt(g/H) in [t0, t1] (the acoustic ringing)."""
+    ts = t / np.sqrt(G / H)  # s
+    step = float(np.median(np.diff(ts)))
+    n = max(1, int(round(0.010 / step)))
+    mean = np.convolve(P, np.ones(n) / n, mode="same")
+    inside = (t >= t0) & (t <= t1)
+    return float(np.sqrt(np.mean((P[inside] - mean[inside]) ** 2)))
+
+
 def impact_time(T, P):
     k = int(np.argmax(P >= IMPACT))
     return float(T[k]) if P[k] >= IMPACT else float("nan")
@@ -67,7 +78,7 @@ def compare(a):
             err = np.interp(tm[inside], tc, pc) - pm[inside]
             cut, mcut = tc <= WINDOW[1], tm <= WINDOW[1]  # (the peaks up to the window's end)
             g = {"mae": float(np.mean(np.abs(err))), "mae_ok": bool(np.mean(np.abs(err)) <= MAE_TOL),
-                 "bias": float(np.mean(err)),
+                 "bias": float(np.mean(err)), "noise": noise(tc, pc, *WINDOW),
                  "peak": float(pc[cut].max()), "peak_at": float(tc[cut][np.argmax(pc[cut])]),
                  "measured_peak": float(pm[mcut].max()), "measured_peak_at": float(tm[mcut][np.argmax(pm[mcut])])}
             if name == "P1":
@@ -81,7 +92,7 @@ def compare(a):
               f"({100 * p1['impact_err']:+.1f} %, criterion 3 %: {'met' if p1['impact_ok'] else 'not met'})")
         for name, g in r["gauges"].items():
             print(f"  {name}: mean |error| over {WINDOW[0]}-{WINDOW[1]}: {g['mae']:.3f} rho g H (criterion "
-                  f"{MAE_TOL}: {'met' if g['mae_ok'] else 'not met'}), mean error {g['bias']:+.3f}; peak {g['peak']:.2f} at {g['peak_at']:.2f}, "
+                  f"{MAE_TOL}: {'met' if g['mae_ok'] else 'not met'}), mean error {g['bias']:+.3f}, noise {g['noise']:.3f}; peak {g['peak']:.2f} at {g['peak_at']:.2f}, "
                   f"measured {g['measured_peak']:.2f} at {g['measured_peak_at']:.2f}")
         results.append(r)
     if a.json:

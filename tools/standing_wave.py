@@ -14,9 +14,10 @@ walls, g = 2 nu_eff k^2 (Lamb §348; exact at any depth for free-slip walls and 
 nu_eff = nu + alpha h c0 / 8 (the artificial viscosity's equivalent in 2-D), and the period
 against w^2 = g k tanh(k d). Criterion: the measured rate within 30 % of the theory's at
 H/dx >= 10 (H = 2 a0, the wave's height). study: the runs of one ingredient changed at a time
-(STUDY below: the cubic spline at h = 1.3 dx with alpha = 0.01, Fourtakas's diffusion and dynamic
-walls, the paper's kernel; the Wendland kernel at h = 2 dx; each with one change) into
+(STUDY below: the cubic spline at h = 1.3 dx with alpha = 0.01, Fourtakas's diffusion and extrapolated
+free-slip walls, the paper's kernel; the Wendland kernel at h = 2 dx; each with one change) into
 DIR/NAME/dx_<dx>; add --set run.end_time=4 for a short study."""
+import json
 import math
 import os
 import re
@@ -47,37 +48,49 @@ CUBIC = ['numerics.kernel="cubic_spline"', "numerics.h_factor=1.3", "wall.0.laye
          'numerics.density_diffusion="fourtakas"']
 WENDLAND = ['numerics.kernel="wendland_c2"', "numerics.h_factor=2.0", "wall.0.layers=4",
             'numerics.density_diffusion="fourtakas"']
+def periodic(dx, out):
+    """The same mode without side walls: x periodic over two tank lengths (the same k), the floor
+    alone, the surface z = d + a cos(k x) as a polygon of 400 sides (written to OUT)."""
+    n = 400
+    os.makedirs(out, exist_ok=True)
+    path = os.path.join(out, "periodic_water.csv")
+    with open(path, "w") as f:
+        f.write("x,z\n0,0\n%g,0\n" % (2 * L_TANK))
+        for i in range(n, -1, -1):
+            f.write(f"{2 * L_TANK * i / n:.6g},{DEPTH + 0.05 * math.cos(math.pi * 2 * i / n):.6g}\n")
+    return ["domain.min=[0.0,-0.1]", f"domain.max=[{2 * L_TANK},1.0]", "domain.periodic_x=true",
+            f'fluid.0.points_file="{os.path.abspath(path)}"', f"wall.0.points=[[0.0,{-dx / 2}],[{2 * L_TANK},{-dx / 2}]]"]
+
+
 STUDY = {
     "wendland": WENDLAND,
     "wendland_alpha0": WENDLAND + ["numerics.artificial_viscosity=0"],
-    "cubic": CUBIC,
-    "cubic_alpha0": CUBIC + ["numerics.artificial_viscosity=0"],
-    "cubic_no_delta": CUBIC + ['numerics.density_diffusion="none"'],
-    "cubic_extrapolated": CUBIC + ['boundary.method="extrapolated"'],
-    "cubic_cfl0.1": CUBIC + ["numerics.cfl=0.1"],
-    "cubic_classic": CUBIC + ['numerics.continuity="classic"'],
-    "cubic_shifting2": CUBIC + ["numerics.shifting=2"],
-    "cubic_h2.0": CUBIC + ["numerics.h_factor=2.0", "wall.0.layers=4"],
-    "wendland_h1.5": WENDLAND + ["numerics.h_factor=1.5", "wall.0.layers=3"],
-    "wendland_h2.5": WENDLAND + ["numerics.h_factor=2.5", "wall.0.layers=5"],
     "wendland_no_delta": WENDLAND + ['numerics.density_diffusion="none"'],
     "wendland_molteni": WENDLAND + ['numerics.density_diffusion="molteni"'],
+    "wendland_dynamic": WENDLAND + ['boundary.method="dynamic"'],
+    "wendland_no_slip": WENDLAND + ["wall.0.no_slip=true"],
+    "wendland_h1.5": WENDLAND + ["numerics.h_factor=1.5", "wall.0.layers=3"],
+    "wendland_h2.5": WENDLAND + ["numerics.h_factor=2.5", "wall.0.layers=5"],
     "wendland_shifting1": WENDLAND + ["numerics.shifting=1"],
-    "wendland_c0x2": WENDLAND + ["numerics.sound_coef=20", "numerics.artificial_viscosity=0.005"],
-    "wendland_alpha0_no_delta": WENDLAND + ["numerics.artificial_viscosity=0", 'numerics.density_diffusion="none"'],
+    "wendland_cfl0.1": WENDLAND + ["numerics.cfl=0.1"],
+    "wendland_periodic": lambda dx, out: WENDLAND + periodic(dx, out),
+    "cubic": CUBIC,
+    "cubic_alpha0": CUBIC + ["numerics.artificial_viscosity=0"],
+    "cubic_dynamic": CUBIC + ['boundary.method="dynamic"'],
+    "cubic_h2.0": CUBIC + ["numerics.h_factor=2.0", "wall.0.layers=4"],
 }
 
 
 LABELS = {
-    "wendland": "Wendland, h = 2 dx, 4 layers, α = 0.01, Fourtakas, dynamic walls (shipped)",
-    "wendland_alpha0": "… α = 0", "wendland_alpha0_no_delta": "… α = 0, no δ-diffusion",
-    "wendland_no_delta": "… no δ-diffusion", "wendland_molteni": "… Molteni's δ-diffusion",
+    "wendland": "Wendland, h = 2 dx, 4 layers, α = 0.01, Fourtakas, extrapolated free-slip walls (shipped)",
+    "wendland_alpha0": "… α = 0", "wendland_no_delta": "… no δ-diffusion",
+    "wendland_molteni": "… Molteni's δ-diffusion", "wendland_dynamic": "… dynamic walls (DBC)",
+    "wendland_no_slip": "… no-slip walls", "wendland_cfl0.1": "… CFL 0.1",
     "wendland_h1.5": "… h = 1.5 dx, 3 layers", "wendland_h2.5": "… h = 2.5 dx, 5 layers",
-    "wendland_shifting1": "… shifting, A = 1", "wendland_c0x2": "… c0 twice, α halved (the same ν_α)",
-    "cubic": "cubic spline, h = 1.3 dx, 3 layers, α = 0.01, Fourtakas, dynamic walls (the paper's kernel)",
-    "cubic_alpha0": "… α = 0", "cubic_no_delta": "… no δ-diffusion", "cubic_extrapolated": "… extrapolated walls",
-    "cubic_cfl0.1": "… CFL 0.1", "cubic_classic": "… classic continuity (P-6)", "cubic_shifting2": "… shifting, A = 2",
-    "cubic_h2.0": "… h = 2 dx, 4 layers",
+    "wendland_shifting1": "… shifting, A = 1",
+    "wendland_periodic": "… no side walls (x periodic over 2 m, the floor alone)",
+    "cubic": "cubic spline, h = 1.3 dx, 3 layers, α = 0.01, Fourtakas, extrapolated free-slip walls (the paper's kernel)",
+    "cubic_alpha0": "… α = 0", "cubic_dynamic": "… dynamic walls (DBC)", "cubic_h2.0": "… h = 2 dx, 4 layers",
 }
 
 
@@ -93,10 +106,11 @@ def run_label(run):
 def study(a):
     import copy
     for name, sets in STUDY.items():
-        b = copy.copy(a)
-        b.out = os.path.join(a.out, name)
-        b.set = sets + (a.set or [])
-        run_cases(b)
+        for dx in a.dx:
+            b = copy.copy(a)
+            b.out, b.dx = os.path.join(a.out, name), [dx]
+            b.set = (sets(dx, b.out) if callable(sets) else sets) + (a.set or [])
+            run_cases(b)
 
 
 def energy(a):
@@ -196,6 +210,10 @@ def compare(a):
              "theory_loss_per_period": 1 - math.exp(-g_theory * period_theory),
              "period_s": period, "theory_period_s": period_theory, "ratio": rate / g_theory if g_theory > 0 else math.inf}
         r["met"] = bool(abs(rate - g_theory) <= TOL * g_theory) if g_theory > 0 else False
+        perf = os.path.join(run, "performance.json")
+        if os.path.exists(perf):  # the run's cost: wall time per particle and step
+            pj = json.load(open(perf))
+            r["us_per_particle_step"] = 1e6 * pj["wall_s"] / (pj["particles"] * max(1, pj["steps"]))
         print(f"{run}: dx = {dx:g} m (H/dx = {r['height_over_dx']:.1f}), {r['kernel']} h = {num['h_factor']:g} dx: "
               f"decay {rate:.4f} /s ({100 * r['loss_per_period']:.1f} % a period) against 2 nu_eff k^2 = "
               f"{g_theory:.4f} /s ({100 * r['theory_loss_per_period']:.2f} %; nu_eff = {nu_eff:.3g} m^2/s): "

@@ -276,27 +276,43 @@ def still_water_bed(r):
             "measured": f"{move:.2f} mm bed movement", "met": ok}
 
 
-def standing_wave(r):
-    """The standing wave as shipped at dx = 0.02 and 0.01 m (H/dx = 5, 10) over five periods."""
+def standing_wave_rows(r, dxs, figure_dx):
+    """The standing wave as shipped at each dx over five periods: the table's rows, the results."""
     rows, res = [], []
-    for dx in (0.02, 0.01):
+    for dx in dxs:
         e = dx / 2
         run = r.run(f"standing_wave_dx{dx:g}", "standing_wave.toml",
                     [f"numerics.dx={dx}", "run.end_time=6", "run.output_interval=1",
                      f"wall.0.points=[[{-e},0.9],[{-e},{-e}],[{1 + e},{-e}],[{1 + e},0.9]]"])
         out = os.path.join(run, "standing_wave.json")
         r.tool(os.path.join(HERE, "standing_wave.py"), "compare", run, "--json", out,
-               *(["--figure", os.path.join(FIGURES, "standing_wave.png")] if dx == 0.01 else []))
+               *(["--figure", os.path.join(FIGURES, "standing_wave.png")] if dx == figure_dx else []))
         x = json.load(open(out))["results"][0]
         res.append(x)
         rows.append([f"{1000 * dx:g} mm", f"{x['height_over_dx']:.1f}", f"{x['rate_per_s']:.4f} ({100 * x['loss_per_period']:.1f} %)",
                      f"{x['theory_rate_per_s']:.4f} ({100 * x['theory_loss_per_period']:.2f} %)", f"{x['ratio']:.2f}",
                      f"{x['period_s']:.4f} s ({x['period_s'] / x['theory_period_s'] - 1:+.1%})"])
-    fine = res[-1]
+    return rows, res
+
+
+def standing_wave_table(rows, res):
+    # the criterion at H/dx >= 10: each such row's rate within 30 % of the theory's
+    fine = [x for x in res if x["height_over_dx"] >= 9.5]
+    last = res[-1]
     return {"columns": ["dx", "H/dx", "decay rate, 1/s (a period)", "theory 2ν_eff k² (a period)", "ratio",
-                        f"period (theory {fine['theory_period_s']:.4f} s)"],
-            "rows": rows, "measured": f"{fine['ratio']:.2f}× the theory's rate at H/dx = {fine['height_over_dx']:.0f}",
-            "met": abs(fine["ratio"] - 1) <= 0.3}
+                        f"period (theory {last['theory_period_s']:.4f} s)"],
+            "rows": rows, "measured": f"{last['ratio']:.2f}× the theory's rate at H/dx = {last['height_over_dx']:.0f}",
+            "met": bool(fine) and all(abs(x["ratio"] - 1) <= 0.3 for x in fine)}
+
+
+def standing_wave(r):
+    """The standing wave as shipped at dx = 0.02 and 0.01 m (H/dx = 5, 10) over five periods."""
+    return standing_wave_table(*standing_wave_rows(r, (0.02, 0.01), 0.01))
+
+
+def standing_wave_fine(r):
+    """The standing wave at dx = 0.005 m (H/dx = 20; make validate-full)."""
+    return standing_wave_table(*standing_wave_rows(r, (0.005,), None))
 
 
 INCLINE_FLOWS = (("granular_incline_mu_i.toml", 22), ("granular_incline_mu_i.toml", 24),
@@ -407,7 +423,8 @@ REGISTRY = [
     ("granular_collapse_dx0.001", granular_collapse_fine, True), ("bingham_channel", bingham_channel, False),
     ("bingham_channel_30_40", bingham_channel_fine, True), ("still_water_bed", still_water_bed, False),
     ("spinewine", spinewine, False), ("spinewine_dx0.005", spinewine_fine, True),
-    ("standing_wave", standing_wave, False), ("granular_incline", granular_incline, False),
+    ("standing_wave", standing_wave, False), ("standing_wave_dx0.005", standing_wave_fine, True),
+    ("granular_incline", granular_incline, False),
 ]
 
 

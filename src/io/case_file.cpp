@@ -295,6 +295,21 @@ void read_walls(Reader& root, Config& cfg, const std::string& file) {
     for (const auto& p : w.points)
       if (!cfg.domain.contains(p))
         r.fail(r.node(key), key, "a wall point lies outside the [domain] box");
+    // Extrapolated walls stand in for the fluid's missing neighbours: their layers must fill the
+    // support of a fluid particle dx/2 from the wall line, else the wall pushes too little and
+    // the fluid leaks through it.
+    const double spacing = w.spacing > 0 ? w.spacing : cfg.dx;
+    const double reach = cfg.support() - 0.5 * cfg.dx;  // behind the wall line
+    if (cfg.boundary == BoundaryMethod::Extrapolated && w.layers * spacing < reach * (1 - 1e-9)) {
+      std::ostringstream os;
+      os << "wall " << cfg.walls.size() << (w.name.empty() ? "" : " (\"" + w.name + "\")")
+         << " has " << w.layers << " layer(s) of spacing " << spacing << " m, "
+         << w.layers * spacing
+         << " m deep, where the kernel's support reaches 2h - dx/2 = " << reach
+         << " m behind the wall line (extrapolated walls): expected layers >= "
+         << static_cast<int>(std::ceil(reach / spacing - 1e-9));
+      r.fail(r.node("layers"), "layers", os.str());
+    }
     if (r.node("name")) {
       if (!valid_output_name(w.name, false))
         r.fail(r.node("name"), "name", "expected 1-64 letters, digits, '_' or '-'");

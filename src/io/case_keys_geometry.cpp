@@ -253,7 +253,8 @@ const Table<WallConfig> kWall = [] {
       only_if<W>(points_file, polyline, "without radius"),
       boolean<W>("closed", &W::closed, false, "join the last point to the first"),
       integer<W>("layers", &W::layers, 1, 1, 10,
-                 "layers of particles, each one spacing further from the fluid"),
+                 "layers of particles, each one spacing further from the fluid; extrapolated "
+                 "walls need layers × spacing ≥ 2h − dx/2, the support behind the wall line"),
       number<W>("spacing", &W::spacing, "m", {}, {0, 1e6, true}, "boundary particle spacing Δb",
                 {"dx", [](const W&, const Config& c) { return c.dx; }}),
       choice<W>(

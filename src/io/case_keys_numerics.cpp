@@ -192,8 +192,9 @@ const Table<Config> kBoundary = [] {
                 "W)/Σ_f W ≥ 0 (Adami, Hu & Adams 2012), and enter the pressure and continuity "
                 "sums with their volume (the wall's continuity term may compress the fluid but "
                 "never stretch it below its rest density: walls push, never pull), so the fluid "
-                "next to a wall has full kernel support; no-slip as for the repulsive walls. Use "
-                "≥ 3 wall layers"),
+                "next to a wall has full kernel support; no-slip as for the repulsive walls. Each "
+                "wall's layers × spacing must reach the support behind its line, 2h − dx/2 "
+                "(refused otherwise)"),
       optional_number<C>("still_water_level", &C::swl, "m",
                          std::numeric_limits<double>::quiet_NaN(), "top of the fluid blocks", {},
                          "z of the still-water level in ε(z); without gravity ε(z) = 1"),
