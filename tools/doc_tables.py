@@ -78,8 +78,42 @@ def validation_tables(val):
         met = "**yes**" if res["met"] else res.get("met_text", "**no**")
         rows.append([title, ref, crit, res["measured"], met, f"[§](docs/VALIDATION.md#{anchor})"])
         tables[name] = table(res["columns"], res["rows"]) + f"\n\nMeasured on {res['measured_on']}, commit {res['commit']}."
+    # the standing wave's long resolution (make validate-full) as a further row of its table
+    sw, fine = (val["cases"].get(k) if val else None for k in ("standing_wave", "standing_wave_dx0.005"))
+    if sw and fine:
+        tables["standing_wave"] = (table(sw["columns"], sw["rows"] + fine["rows"]) + f"\n\nMeasured on "
+                                   f"{sw['measured_on']}, commit {sw['commit']}; 5 mm on {fine['measured_on']}, "
+                                   f"commit {fine['commit']}.")
+    # the collapse at dx = 0.001 m (make validate-full) as a further column of the case's table
+    co, cf = (val["cases"].get(k) if val else None for k in ("granular_collapse", "granular_collapse_dx0.001"))
+    if co and cf:
+        rows_ = [r[:-1] + [f[1], r[-1]] for r, f in zip(co["rows"], cf["rows"])]
+        tables["granular_collapse"] = (table(co["columns"][:-1] + [cf["columns"][1], co["columns"][-1]], rows_)
+                                       + f"\n\nMeasured on {co['measured_on']}, commit {co['commit']}; dx = 0.001 m "
+                                       f"on {cf['measured_on']}, commit {cf['commit']}.")
+    rows += wave_status_rows(load("lobovsky.json"), load("wavemaker.json"))
     tables["status"] = table(["case", "reference", "criterion", "measured", "met", "details"], rows)
     return tables
+
+
+def wave_status_rows(lo, wm):
+    """The status rows of the two cases that tools/lobovsky.py and tools/wavemaker.py measure."""
+    rows = []
+    if lo:
+        r = lo["results"][-1]
+        g = r["gauges"]
+        ok = g["P1"]["impact_ok"] and all(g[k]["mae_ok"] for k in ("P1", "P3", "P4"))
+        rows.append(["Dam break on a wall, Lobovsky et al. (2014)", "measured pressures", "impact ≤ 3 %; mean "
+                     "\\|p error\\| ≤ 0.15 ρgH at P1, P3, P4", f"dx = {1000 * r['dx']:g} mm: impact "
+                     f"{100 * g['P1']['impact_err']:+.1f} %; " + ", ".join(f"{g[k]['mae']:.2f}" for k in ("P1", "P3", "P4")),
+                     "**yes**" if ok else "**no**", "[§](docs/VALIDATION.md#dam-break-on-a-wall-lobovsky-et-al-2014)"])
+    if wm:
+        r = wm["results"][-1]
+        ok = all(abs(x["error"]) <= 0.05 for x in r["gauges"])
+        rows.append(["Piston wave maker", "Biésel's transfer function", "height within 5 % at 1–2 m",
+                     f"dx = {1000 * r['dx']:g} mm: " + ", ".join(f"{100 * x['error']:+.1f} %" for x in r["gauges"]),
+                     "**yes**" if ok else "**no**", "[§](docs/VALIDATION.md#piston-wave-maker-against-linear-theory)"])
+    return rows
 
 
 def own_date(r):

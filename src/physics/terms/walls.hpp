@@ -39,18 +39,18 @@ struct WallViscosityTerm {
   }
 };
 
-// Extrapolated walls carry the pressure extrapolated from the fluid (solver/wall_pressure.hpp)
-// and the fluid's own density (a mirror), so the pressure term of both forms reduces to
-// -V_j (P_i + P_j)/rho_i grad W: the near-wall fluid gets full kernel support; and continuity
-// with the moving wall, kept apart (ForcePass::end: walls never stretch the fluid).
 // u_ij . r_ij as the artificial viscosity sees a wall pair: on a free-slip wall only the normal
-// parts, ((u_i - u_w) . n)(r_ij . n), so that the wall takes no tangential stress (as a mirror).
+// parts, ((u_i - u_w) . n)(r_ij . n), so that the wall takes no tangential stress (MODEL.md M-38a).
 [[gnu::always_inline]] inline double wall_approach(const WallPair& w) {
   if (w.p.no_slip[w.j]) return w.ur;
   const Vec& n = w.p.normal[w.j];
   return dot(w.uij, n) * dot(w.nb.rij, n);
 }
 
+// Extrapolated walls carry the pressure extrapolated from the fluid (solver/wall_pressure.hpp)
+// and the fluid's own density (a mirror), so the pressure term of both forms reduces to
+// -V_j (P_i + P_j)/rho_i grad W: the near-wall fluid gets full kernel support; and continuity
+// with the moving wall, kept apart (ForcePass::end: walls never stretch the fluid).
 struct ExtrapolatedPressureTerm {
   double alpha, h;
   template <class A, class L>
