@@ -41,8 +41,9 @@ struct WallViscosityTerm {
 
 // u_ij . r_ij as the artificial viscosity sees a wall pair: on a free-slip wall only the normal
 // parts, ((u_i - u_w) . n)(r_ij . n), so that the wall takes no tangential stress (MODEL.md M-38a).
-[[gnu::always_inline]] inline double wall_approach(const WallPair& w) {
-  if (w.p.no_slip[w.j]) return w.ur;
+// any_free_slip: whether the case has a free-slip wall (else no wall's flag is read).
+[[gnu::always_inline]] inline double wall_approach(const WallPair& w, bool any_free_slip) {
+  if (!any_free_slip || w.p.no_slip[w.j]) return w.ur;
   const Vec& n = w.p.normal[w.j];
   return dot(w.uij, n) * dot(w.nb.rij, n);
 }
@@ -53,6 +54,7 @@ struct WallViscosityTerm {
 // with the moving wall, kept apart (ForcePass::end: walls never stretch the fluid).
 struct ExtrapolatedPressureTerm {
   double alpha, h;
+  bool any_free_slip;
   template <class A, class L>
   [[gnu::always_inline]] void wall(const WallPair& w, A& a, L&) const {
     const Particles& p = w.p;
@@ -61,7 +63,7 @@ struct ExtrapolatedPressureTerm {
     double fr = -Vj * (p.press[i] + p.press[j]) * w.in.inv_rho[i] * F;
     if (alpha > 0)
       fr += pair::artificial_factor(Vj * p.rho[i], alpha, h, w.in.sound[i], w.in.inv_rho[i],
-                                    wall_approach(w), F, w.inv_r2e);
+                                    wall_approach(w, any_free_slip), F, w.inv_r2e);
     a.a += w.nb.rij * fr;
     a.x.drho_wall += p.rho[i] * Vj * w.ur * F;
   }
@@ -71,6 +73,7 @@ struct ExtrapolatedPressureTerm {
 // viscosity with the wall particle's own pressure (continuity: ContinuityTerm).
 struct DynamicPressureTerm {
   double alpha, h;
+  bool any_free_slip;
   template <class A, class L>
   void wall(const WallPair& w, A& a, L&) const {
     const Particles& p = w.p;
@@ -80,7 +83,7 @@ struct DynamicPressureTerm {
     if (alpha > 0) {
       const double cij = 0.5 * (w.in.sound[i] + w.in.sound[j]);
       fr += pair::artificial_factor(p.mass[j], alpha, h, cij, 2.0 / (p.rho[i] + p.rho[j]),
-                                    wall_approach(w), F, w.inv_r2e);
+                                    wall_approach(w, any_free_slip), F, w.inv_r2e);
     }
     a.a += w.nb.rij * fr;
   }
