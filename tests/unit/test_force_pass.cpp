@@ -59,7 +59,7 @@ min = [0.31, 0.01]
 max = [0.59, 0.21]
 [[wall]]
 points = [[0.0, 0.6], [0.0, 0.0], [0.6, 0.0], [0.6, 0.6]]
-layers = 2
+layers = 3
 )",
                     "two_phase_tank.toml");
 }
