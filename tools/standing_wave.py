@@ -2,7 +2,7 @@
 """The standing wave's damping against linear theory (cases/standing_wave.toml).
 
   standing_wave.py run [--sedsph BIN] [--dx 0.02 0.01 0.005] [--out DIR] [--threads N] [--set K=V]...
-  standing_wave.py study [--dx 0.02] [--out DIR] [--set K=V]...
+  standing_wave.py study [--dx 0.02] [--out DIR] [--only VARIANT ...] [--set K=V]...
   standing_wave.py energy RUN [RUN ...]
   standing_wave.py compare RUN [RUN ...] [--from T0] [--to T1] [--figure PNG] [--json OUT] [--label RUN=TEXT]...
 
@@ -106,6 +106,8 @@ def run_label(run):
 def study(a):
     import copy
     for name, sets in STUDY.items():
+        if a.only and name not in a.only:
+            continue
         for dx in a.dx:
             b = copy.copy(a)
             b.out, b.dx = os.path.join(a.out, name), [dx]
@@ -248,7 +250,8 @@ def main():
     s = ap.subcommands.add_parser("study")
     for args, kw in ((("--sedsph",), {"default": sedsph_io.find_sedsph()}), (("--dx",), {"type": float, "nargs": "+", "default": [0.02]}),
                      (("--out",), {"default": os.path.join("runs", "standing_wave_study")}),
-                     (("--threads",), {"type": int, "default": 1}), (("--set",), {"action": "append", "default": []})):
+                     (("--threads",), {"type": int, "default": 1}), (("--set",), {"action": "append", "default": []}),
+                     (("--only",), {"nargs": "+", "choices": list(STUDY), "help": "these variants alone"})):
         s.add_argument(*args, **kw)
     e = ap.subcommands.add_parser("energy")
     e.add_argument("runs", nargs="+")
