@@ -130,9 +130,11 @@ def energy(a):
             fl = f["phase"].ravel() >= 0
             x, u = f["points"][fl], f["velocity"][fl][:, :2]
             m, rho = f["mass"][fl].ravel(), f["density"][fl].ravel()
-            d = np.linalg.norm(x[:, None, :] - x[None, :, :], axis=2) / (3 * dx)
-            w = np.clip(1 - d, 0, None) ** 4 * (1 + 4 * d)
-            us = (w @ u) / w.sum(1)[:, None]
+            us = np.empty_like(u)
+            for a0 in range(0, len(x), 1000):  # in blocks of rows: memory O(1000 N), not O(N^2)
+                d = np.linalg.norm(x[a0:a0 + 1000, None, :] - x[None, :, :], axis=2) / (3 * dx)
+                w = np.clip(1 - d, 0, None) ** 4 * (1 + 4 * d)
+                us[a0:a0 + 1000] = (w @ u) / w.sum(1)[:, None]
             ke = 0.5 * np.sum(m * np.sum(u * u, 1))
             noise = 0.5 * np.sum(m * np.sum((u - us) ** 2, 1))
             r = rho / rho0
