@@ -298,7 +298,7 @@ void read_walls(Reader& root, Config& cfg, const std::string& file) {
     // Extrapolated walls stand in for the fluid's missing neighbours: their layers must fill the
     // support of a fluid particle dx/2 from the wall line, else the wall pushes too little and
     // the fluid leaks through it.
-    const double spacing = w.spacing > 0 ? w.spacing : cfg.dx;
+    const double spacing = w.spacing;                   // (dx unless given)
     const double reach = cfg.support() - 0.5 * cfg.dx;  // behind the wall line
     if (cfg.boundary == BoundaryMethod::Extrapolated && w.layers * spacing < reach * (1 - 1e-9)) {
       std::ostringstream os;

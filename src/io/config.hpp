@@ -228,6 +228,12 @@ struct Config {
 
   double h() const { return h_factor * dx; }
   double support() const { return 2.0 * h(); }
+  // a wall with no_slip = false (the artificial viscosity's free-slip form, MODEL.md M-38a)
+  bool any_free_slip_wall() const {
+    for (const auto& w : walls)
+      if (!w.no_slip) return true;
+    return false;
+  }
   double g() const { return norm(gravity); }
   // Every fluid region in the order they are filled: each bed's (below, then above), then the
   // [[fluid]] regions.

@@ -2,8 +2,6 @@
 // lagged gradient's sums, the options' sums), set up by name, and run over every pair.
 #include "solver/force_pass.hpp"
 
-#include <algorithm>
-
 #include "solver/case_physics.hpp"
 #include "solver/simulation.hpp"
 
@@ -53,8 +51,7 @@ T ForcePass<Mix, Fused, Extras, Xsph>::make(const ForceSetup& s) {
     return {c.wall_viscosity};
   else if constexpr (std::is_same_v<T, ExtrapolatedPressureTerm> ||
                      std::is_same_v<T, DynamicPressureTerm>)
-    return {c.artificial_alpha, s.h,
-            std::any_of(c.walls.begin(), c.walls.end(), [](const auto& w) { return !w.no_slip; })};
+    return {c.artificial_alpha, s.h, c.any_free_slip_wall()};
   else
     return T{};  // Absent, RadialForce
 }

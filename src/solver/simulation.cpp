@@ -114,11 +114,8 @@ void Simulation::init(bool fresh) {
         p_.phi[i] = cfg_.phases[p_.phase[i]].volume_fraction;
   // the repulsive and extrapolated walls' force and no-slip terms, shifting's wall volumes, and
   // the artificial viscosity's normal on free-slip walls (physics/terms/walls.hpp)
-  const bool free_slip_alpha =
-      cfg_.artificial_alpha > 0 && std::any_of(cfg_.walls.begin(), cfg_.walls.end(),
-                                               [](const WallConfig& w) { return !w.no_slip; });
   p_.keep_wall_geometry(cfg_.boundary != BoundaryMethod::Dynamic || cfg_.shifting > 0 ||
-                        free_slip_alpha);
+                        (cfg_.artificial_alpha > 0 && cfg_.any_free_slip_wall()));
   if (fresh)
     for (std::size_t i = 0; i < p_.size(); ++i) initial_fluid_ += p_.is_fluid(i);
   // (no update: the escapes removed, and the list built from scratch, or as a restart's
