@@ -159,12 +159,12 @@ def targets_table(full, bench, val):
         rows.append([target, value if value is not None else "not measured", "–" if ok is None else
                      ("**yes**" if ok else "**no**"), source])
 
-    for th, limit in ((2, 35), (1, 70)):
+    for th, limit in ((2, 23), (1, 40)):
         r = find(full, "sphysics_case1", th)
         row(f"SPHysics2D Case1 to 1 s, {th} thread{'s' if th > 1 else ''}: ≤ {limit} s",
             r and f"{r['wall_s']:.1f} s", r and r["wall_s"] <= limit, "`make bench-full`")
     r2, r1 = find(full, "dsph_val2d", 2), find(full, "dsph_val2d", 1)
-    row("DualSPHysics case to 2 s, 2 threads: ≤ 330 s", r2 and f"{r2['wall_s']:.1f} s", r2 and r2["wall_s"] <= 330,
+    row("DualSPHysics case to 2 s, 2 threads: ≤ 132 s", r2 and f"{r2['wall_s']:.1f} s", r2 and r2["wall_s"] <= 132,
         "`make bench-full`")
     sp = r1 and r2 and r1["wall_s"] / r2["wall_s"]
     row("its 2-thread speed-up: ≥ 1.8", sp and f"{sp:.2f} ({r1['wall_s']:.1f} / {r2['wall_s']:.1f} s)", sp and sp >= 1.8,
@@ -174,16 +174,16 @@ def targets_table(full, bench, val):
     for th in (1, 2):
         w, sed = find(bench, "cost_water", th), find(bench, "cost_sediment", th)
         q = w and sed and sed["ns_per_particle_step"] / w["ns_per_particle_step"]
-        row(f"a sediment particle's step ≤ 2× a water particle's, {th} thread{'s' if th > 1 else ''}",
-            q and f"{q:.2f}× ({sed['ns_per_particle_step']:.0f} / {w['ns_per_particle_step']:.0f} ns)", q and q <= 2,
+        row(f"a sediment particle's step ≤ 1.5× a water particle's, {th} thread{'s' if th > 1 else ''}",
+            q and f"{q:.2f}× ({sed['ns_per_particle_step']:.0f} / {w['ns_per_particle_step']:.0f} ns)", q and q <= 1.5,
             "`make bench`")
     g = find(full, "granular_collapse", 2)
     row("granular collapse to rest, dx = 0.002 m, 2 threads: ≤ 60 s", g and f"{g['wall_s']:.1f} s",
         g and g["wall_s"] <= 60, "`make bench-full`")
     sw = val and val["cases"].get("spinewine_dx0.005")
     sw_wall = sw and sw.get("wall_s")
-    row("Spinewine dx = 0.005 m to 1 s, 2 threads: ≤ 20 min", sw_wall and f"{sw_wall / 60:.1f} min",
-        sw_wall and sw_wall <= 1200, "`make validate-full`")
+    row("Spinewine dx = 0.005 m to 1 s, 2 threads: ≤ 8 min", sw_wall and f"{sw_wall / 60:.1f} min",
+        sw_wall and sw_wall <= 480, "`make validate-full`")
     return table(["target", "measured", "met", "command"], rows) + "".join(
         f"\n\n{name}: measured on {d['measured_on']}, commit {d['commit']}." for name, d in
         (("`make bench-full`", full), ("`make bench`", bench)) if d)

@@ -15,6 +15,8 @@ const Names<DensityDiffusion> kDiffusionNames{{"none", DensityDiffusion::None},
                                               {"fourtakas", DensityDiffusion::Fourtakas}};
 const Names<XsphStages> kXsphStageNames{{"both", XsphStages::Both},
                                         {"predictor", XsphStages::Predictor}};
+const Names<Integrator> kIntegratorNames{{"symplectic", Integrator::Symplectic},
+                                         {"leapfrog", Integrator::Leapfrog}};
 const Names<StartMass> kStartMassNames{{"rest", StartMass::Rest},
                                        {"compressed", StartMass::Compressed}};
 const Names<ViscousUpdate> kViscousNames{{"explicit", ViscousUpdate::Explicit},
@@ -80,6 +82,14 @@ const Table<Config> kNumerics = [] {
                 "where XSPH moves the particles: \"both\" half steps, or \"predictor\" only "
                 "(SPHysics2D's symplectic step, whose full step moves them with their velocities "
                 "alone)"),
+      choice<C>(
+          "integrator", &C::integrator, kIntegratorNames, Integrator::Symplectic,
+          "\"symplectic\": MODEL.md §9's step, two rate evaluations (at the half step and the "
+          "end); \"leapfrog\": kick-drift-kick, one evaluation a step at the drifted positions "
+          "with the velocities and densities predicted to the step's end (second order; "
+          "SWIFT's and GADGET's scheme; MODEL.md M-52). Needs numerics.viscous_update = "
+          "\"explicit\" and, with XSPH, xsph_stages = \"both\" (XSPH then moves the drift). "
+          "The pressure written is that of the corrected density"),
       boolean<C>("tensile_correction", &C::tensile_correction, false,
                  "Monaghan's (2000) tensile correction as SPHysics2D applies it with its cubic "
                  "spline and Wendland kernels: (R_i + R_j)(W/W(Δp))⁴ added to P_i/ρ_i² + "

@@ -21,6 +21,9 @@ enum class ImplicitScope { All, Sediment };
 enum class ViscousUpdate { Explicit, Implicit };
 enum class RepulsionForm { Guide, SPHysics2D };
 enum class XsphStages { Both, Predictor };
+// The time integrator: the two-evaluation symplectic step of MODEL.md §9 (the paper's), or a
+// kick-drift-kick leapfrog with one rate evaluation per step (beyond the paper).
+enum class Integrator { Symplectic, Leapfrog };
 enum class BoundaryMethod { Repulsive, Dynamic, Extrapolated };
 enum class DensityDiffusion { None, MolteniColagrossi, Fourtakas };
 enum class Rheology { Newtonian, HBP };
@@ -195,9 +198,10 @@ struct Config {
   double diffusion_delta = 0.1;
   double xsph = 0;                            // XSPH epsilon; 0 -> off
   XsphStages xsph_stages = XsphStages::Both;  // XSPH in both half steps, or the predictor only
-  bool tensile_correction = false;            // Monaghan's tensile correction as SPHysics2D has it
-  double shifting = 0;        // particle shifting coefficient A (Lind et al. 2012); 0 -> off
-  double interface_k = 0.08;  // R_ij (P-11)
+  Integrator integrator = Integrator::Symplectic;
+  bool tensile_correction = false;  // Monaghan's tensile correction as SPHysics2D has it
+  double shifting = 0;              // particle shifting coefficient A (Lind et al. 2012); 0 -> off
+  double interface_k = 0.08;        // R_ij (P-11)
   bool hydrostatic_init = true;
   StartMass start_mass = StartMass::Rest;  // with the hydrostatic start: rho0 dx^dim or rho dx^dim
   bool gradient_correction = false;        // renormalised velocity gradient (Bonet & Lok 1999)

@@ -9,6 +9,7 @@
 #include "core/balanced_loop.hpp"
 #include "core/threads.hpp"
 #include "solver/case_physics.hpp"
+#include "solver/particle_inputs.hpp"
 #include "solver/setup.hpp"
 
 namespace sedsph {
@@ -124,7 +125,22 @@ void Simulation::init(bool fresh) {
   if (!fresh && resume_list_.size() == p_.size()) rebuild_neighbours_at(resume_list_);
   resume_list_ = {};
   update_and_check([](std::size_t) {}, false);
+  // a leapfrog checkpoint holds the last evaluation's predicted velocities and densities in vel0
+  // and rho0: the rates are evaluated at them again, then the corrected state is put back
+  const bool leapfrog_restart = !fresh && cfg_.integrator == Integrator::Leapfrog;
+  auto swap_evaluated = [&](std::size_t i) {
+    if (p_.kind[i] == Kind::Fluid) std::swap(p_.vel[i], p_.vel0[i]);
+    if (p_.kind[i] == Kind::Fluid || cfg_.boundary == BoundaryMethod::Dynamic)
+      std::swap(p_.rho[i], p_.rho0[i]);
+  };
+  if (leapfrog_restart) loop_.each(p_.size(), swap_evaluated);
   compute_rates();
+  if (leapfrog_restart)
+    loop_.each(p_.size(), [&](std::size_t i) {
+      swap_evaluated(i);
+      if (p_.kind[i] == Kind::Fluid || cfg_.boundary == BoundaryMethod::Dynamic)
+        pressure_and_inputs(i);
+    });
   if (fresh && lagged_rheology_) {
     // the first evaluation's lagged rheology: that of the start state itself
     loop_.each(p_.size(), [&](std::size_t i) { keep_lagged(i); });
@@ -312,6 +328,10 @@ void Simulation::update_and_check(Update&& update, bool check_state) {
 }
 
 double Simulation::step() {
+  return cfg_.integrator == Integrator::Leapfrog ? step_leapfrog() : step_symplectic();
+}
+
+double Simulation::step_symplectic() {
   const auto t_step = std::chrono::steady_clock::now();
   const double before = timings_.neighbours + timings_.rates + timings_.viscous;
   Particles& p = p_;
@@ -395,6 +415,80 @@ double Simulation::step() {
   TimeStepBounds bmin{std::min({b0.force, b1.force, bounds_.force}),
                       std::min({b0.courant, b1.courant, bounds_.courant}),
                       std::min({b0.viscous, b1.viscous, bounds_.viscous})};
+  close_step(bmin, t_step, before);
+  return dt;
+}
+
+// Kick-drift-kick (MODEL.md M-49): half a kick with the rates at t_n, a drift over the whole step
+// with the half-step velocity, one evaluation at t_n + dt with the velocities and densities
+// predicted there by the old rates, the closing half kick with the new ones. That evaluation's
+// inputs stay in vel0 and rho0, where a checkpoint keeps them: a restart evaluates the same state.
+double Simulation::step_leapfrog() {
+  const auto t_step = std::chrono::steady_clock::now();
+  const double before = timings_.neighbours + timings_.rates + timings_.viscous;
+  Particles& p = p_;
+  const double dt = dt_, t0 = time_;
+  const bool dbc = cfg_.boundary == BoundaryMethod::Dynamic;
+  const TimeStepBounds b0 = bounds_;
+  auto density = [&](std::size_t i, double rho) {  // (dynamic walls never fall below rho0)
+    return p.kind[i] == Kind::Fluid ? rho : std::max(rho, eos_[p.phase[i]].rho0);
+  };
+  time_ += dt;  // (before the checks: their diagnostics name the step and time they reject)
+  ++steps_;
+  plan_walls(t0, t0 + dt);
+  update_and_check(
+      [&](std::size_t i) __attribute__((always_inline)) {
+        p.pos0[i] = p.pos[i];  // (moving walls are placed from it)
+        keep_lagged(i);
+        if (p.kind[i] == Kind::Fluid) {
+          p.vel0[i] = p.vel[i] + p.acc[i] * (0.5 * dt);  // v(n+1/2)
+          p.pos[i] += (p.vel0[i] + p.correction(i)) * dt;
+          neighbours_.wrap(p.pos[i]);
+          p.vel[i] = p.vel0[i] + p.acc[i] * (0.5 * dt);  // predicted v(n+1)
+        }
+        if (p.kind[i] == Kind::Fluid || dbc) {
+          p.rho0[i] = density(i, p.rho[i] + p.drho[i] * (0.5 * dt));  // rho(n+1/2)
+          p.rho[i] = density(i, p.rho0[i] + p.drho[i] * (0.5 * dt));  // predicted rho(n+1)
+        }
+        move_boundary(i, t0, t0 + dt);
+      },
+      true);
+  compute_rates();
+  // the closing half kick; the evaluation's inputs go to vel0 and rho0, for a restart
+  update_and_check(
+      [&](std::size_t i) __attribute__((always_inline)) { close_leapfrog(i, 0.5 * dt); }, true);
+  if (pore_) pore_pressure_step(dt);
+  if (std::isfinite(cfg_.target_velocity)) control_current(dt);
+  close_step({std::min(b0.force, bounds_.force), std::min(b0.courant, bounds_.courant),
+              std::min(b0.viscous, bounds_.viscous)},
+             t_step, before);
+  return dt;
+}
+
+// The closing half kick of particle i (vel0, rho0: the half-step velocity and density in, the
+// evaluation's predicted ones out) and its pressure from the corrected density.
+[[gnu::always_inline]] inline void Simulation::close_leapfrog(std::size_t i, double half_dt) {
+  Particles& p = p_;
+  const bool dbc = cfg_.boundary == BoundaryMethod::Dynamic;
+  if (p.kind[i] == Kind::Fluid) {
+    const Vec predicted = p.vel[i];
+    p.vel[i] = p.vel0[i] + p.acc[i] * half_dt;
+    p.vel0[i] = predicted;
+  }
+  if (p.kind[i] == Kind::Fluid || dbc) {
+    const double predicted = p.rho[i], half = p.rho0[i];
+    p.rho[i] = half + p.drho[i] * half_dt;
+    if (p.kind[i] == Kind::Boundary) p.rho[i] = std::max(p.rho[i], eos_[p.phase[i]].rho0);
+    p.rho0[i] = predicted;
+    pressure_and_inputs(i);
+  }
+}
+
+// After a step's last evaluation: the next step from the smallest bounds of the step's
+// evaluations, or the collapsed-step diagnostic.
+void Simulation::close_step(const TimeStepBounds& bmin,
+                            std::chrono::steady_clock::time_point t_step, double before) {
+  Particles& p = p_;
   dt_ = next_dt(bmin, limit_);
   if (pore_dt_ < dt_) {
     dt_ = pore_dt_;
@@ -424,7 +518,6 @@ double Simulation::step() {
     e.particle = worst;
     throw e;
   }
-  return dt;
 }
 
 // Fluid particles outside the domain box are removed and counted (DualSPHysics's "excluded").

@@ -1,6 +1,7 @@
 // The time-stepping solver: rates of change from the SPH sums (rates.cpp and the passes it
 // calls) and the symplectic integrator with a variable time step (MODEL.md §9).
 #pragma once
+#include <chrono>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -63,7 +64,7 @@ class Simulation {
   // Continue from a saved state (restart).
   Simulation(const Config& cfg, Particles saved, const SolverResume& resume);
 
-  // One symplectic step of size dt(); returns the step taken.
+  // One step of size dt() with the case's integrator; returns the step taken.
   double step();
   // Evaluate the rates at the current state (public for the tests and benchmarks).
   void compute_rates();
@@ -115,6 +116,11 @@ class Simulation {
 
  private:
   void init(bool fresh);
+  double step_symplectic();
+  double step_leapfrog();
+  void close_leapfrog(std::size_t i, double half_dt);
+  void close_step(const TimeStepBounds& bmin, std::chrono::steady_clock::time_point t_step,
+                  double before);
   // The state check: the first fluid particle with a non-finite value or a density out of
   // checks.density_band, reported as a BlowUp.
   bool finite_state(std::size_t i) const;

@@ -7,7 +7,8 @@ gate, so that every kind of state is exercised). Usage: test_restart.py SEDSPH S
 - a run interrupted at a step that is no checkpoint's (SEDSPH_TEST_INTERRUPT_AT_STEP) and
   restarted gives the uninterrupted run's frames and series byte for byte: the Koshizuka-Oka
   dam break, the granular collapse and Spinewine at dx = 0.02 m on one thread, the first and the
-  last on two as well (the checkpoint keeps the neighbour list's build positions);
+  last on two as well (the checkpoint keeps the neighbour list's build positions), and the
+  leapfrog integrator on the piston wave maker and (two threads) the Koshizuka-Oka dam break;
 - SIGTERM makes a run write a checkpoint and frames/interrupted.vtu and exit 5; the run
   restarts; a second signal exits at once (128 + signal number);
 - a corrupt newest checkpoint is skipped for the older one; a case that changed is refused;
@@ -155,6 +156,8 @@ with tempfile.TemporaryDirectory() as tmp:
     wm = ["--set", "numerics.dx=0.02", "--set", "wall.0.points=[[-0.01,0.6],[-0.01,0.01]]",
           "--set", "wall.1.points=[[-0.1,-0.01],[5.01,-0.01],[5.01,0.6]]", "--set", "run.end_time=0.4",
           "--set", "run.output_interval=0.1", "--set", "run.checkpoint_interval=0.2"]
+    # (the leapfrog keeps its evaluation's predicted velocities and densities in the checkpoint)
+    leapfrog = ["--set", 'numerics.integrator="leapfrog"']
     for label, case, sets, step, threads in (
             ("Koshizuka-Oka", "dambreak_koshizuka.toml", ko_sets, 333, 1),
             ("piston wave maker", "wavemaker_piston.toml", wm, 777, 1),
@@ -162,8 +165,11 @@ with tempfile.TemporaryDirectory() as tmp:
             ("Spinewine dx = 0.02", "spinewine_dambreak.toml", sw, 77, 1),
             ("Rondon loose, pore pressure", "rondon_loose_pore_pressure.toml", rp, 1505, 1),
             ("Koshizuka-Oka, 2 threads", "dambreak_koshizuka.toml", ko_sets, 333, 2),
+            ("piston wave maker, leapfrog", "wavemaker_piston.toml", wm + leapfrog, 777, 1),
+            ("Koshizuka-Oka, leapfrog, 2 threads", "dambreak_koshizuka.toml", ko_sets + leapfrog, 333, 2),
             ("Spinewine dx = 0.02, 2 threads", "spinewine_dambreak.toml", sw, 77, 2)):
-        straight, cut = os.path.join(tmp, "s_" + str(step) + str(threads)), os.path.join(tmp, "i_" + str(step) + str(threads))
+        tag = "".join(c for c in label if c.isalnum())
+        straight, cut = os.path.join(tmp, "s_" + tag), os.path.join(tmp, "i_" + tag)
         cmd = [SEDSPH, "run", os.path.join(SRC, "cases", case), *sets, "-q", "--threads", str(threads)]
         a = subprocess.run(cmd + ["--out", straight], capture_output=True, text=True, timeout=600)
         b = subprocess.run(cmd + ["--out", cut], capture_output=True, text=True, timeout=600,
