@@ -36,6 +36,8 @@ OPTIONS = [
     ("artificial viscosity α = 0.1", WATER, [], WATER, ["numerics.artificial_viscosity=0.1"], 1),
     ("XSPH ε = 0.5", WATER, [], WATER, ["numerics.xsph=0.5"], 1),
     ("2 threads instead of 1 (water block)", WATER, [], WATER, [], 2),
+    ("leapfrog instead of the symplectic step (`numerics.integrator`)", WATER, [], WATER,
+     ['numerics.integrator="leapfrog"'], 1),
     # (at the cap 3000 Pa s: at the case's 3e5 the explicit step is 7 ns and the run impractical)
     ("explicit instead of implicit viscosity (granular collapse to 0.05 s, η_max = 3000 Pa·s)", COLLAPSE,
      ["run.end_time=0.05", "phase.0.eta_max=3000", "implicit.viscous_factor=16"],
