@@ -28,6 +28,8 @@ SPINEWINE = os.path.join(HERE, "..", "cases", "spinewine_dambreak.toml")
 OPTIONS = [
     ("sediment (HBP, Mohr–Coulomb) instead of water", WATER, [], SEDIMENT, [], 1),
     ("SPS stress off (`numerics.sps=false`)", WATER, [], WATER, ["numerics.sps=false"], 1),
+    ("SPS stress from the previous evaluation's gradient, no gradient pass (`numerics.velocity_gradient=\"lagged\"`)",
+     WATER, [], WATER, ['numerics.velocity_gradient="lagged"'], 1),
     ("Wendland C2 kernel", WATER, [], WATER, ['numerics.kernel="wendland_c2"'], 1),
     ("dynamic walls", WATER, [], WATER, ['boundary.method="dynamic"'], 1),
     ("pressure-extrapolated walls", WATER, [], WATER, ['boundary.method="extrapolated"'], 1),
