@@ -106,14 +106,15 @@ void check_numerics(Reader& r, const Config& cfg) {
            "\"stress_divergence\" needs numerics.viscous_update = \"explicit\" (the implicit "
            "update solves the laminar term only)");
   // (the implicit solve sits between the symplectic step's kick and drift)
-  if (cfg.integrator == Integrator::Leapfrog && cfg.viscous_update == ViscousUpdate::Implicit)
+  const bool one_evaluation = cfg.integrator != Integrator::Symplectic;
+  const std::string name = cfg.integrator == Integrator::Verlet ? "\"verlet\"" : "\"leapfrog\"";
+  if (one_evaluation && cfg.viscous_update == ViscousUpdate::Implicit)
     r.fail(r.node("integrator"), "integrator",
-           "\"leapfrog\" needs numerics.viscous_update = \"explicit\"");
+           name + " needs numerics.viscous_update = \"explicit\"");
   // (its one drift has no half step for XSPH to act in alone)
-  if (cfg.integrator == Integrator::Leapfrog && cfg.xsph > 0 &&
-      cfg.xsph_stages == XsphStages::Predictor)
+  if (one_evaluation && cfg.xsph > 0 && cfg.xsph_stages == XsphStages::Predictor)
     r.fail(r.node("integrator"), "integrator",
-           "\"leapfrog\" needs numerics.xsph_stages = \"both\" (it has no half step)");
+           name + " needs numerics.xsph_stages = \"both\" (it has no half step)");
 }
 
 void read_phases(Reader& root, Config& cfg, const std::string& file) {

@@ -16,7 +16,8 @@ const Names<DensityDiffusion> kDiffusionNames{{"none", DensityDiffusion::None},
 const Names<XsphStages> kXsphStageNames{{"both", XsphStages::Both},
                                         {"predictor", XsphStages::Predictor}};
 const Names<Integrator> kIntegratorNames{{"symplectic", Integrator::Symplectic},
-                                         {"leapfrog", Integrator::Leapfrog}};
+                                         {"leapfrog", Integrator::Leapfrog},
+                                         {"verlet", Integrator::Verlet}};
 const Names<StartMass> kStartMassNames{{"rest", StartMass::Rest},
                                        {"compressed", StartMass::Compressed}};
 const Names<ViscousUpdate> kViscousNames{{"explicit", ViscousUpdate::Explicit},
@@ -87,7 +88,10 @@ const Table<Config> kNumerics = [] {
           "\"symplectic\": MODEL.md §9's step, two rate evaluations (at the half step and the "
           "end); \"leapfrog\": kick-drift-kick, one evaluation a step at the drifted positions "
           "with the velocities and densities predicted to the step's end (second order; "
-          "SWIFT's and GADGET's scheme; MODEL.md M-52). Needs numerics.viscous_update = "
+          "SWIFT's and GADGET's scheme; MODEL.md M-52); \"verlet\": DualSPHysics's, one evaluation "
+          "a step, "
+          "u(n+1) = u(n−1) + 2Δt u̇(n), every 40th step from u(n) (MODEL.md M-53). Both need "
+          "numerics.viscous_update = "
           "\"explicit\" and, with XSPH, xsph_stages = \"both\" (XSPH then moves the drift). "
           "The pressure written is that of the corrected density"),
       boolean<C>("tensile_correction", &C::tensile_correction, false,

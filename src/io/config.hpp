@@ -22,8 +22,9 @@ enum class ViscousUpdate { Explicit, Implicit };
 enum class RepulsionForm { Guide, SPHysics2D };
 enum class XsphStages { Both, Predictor };
 // The time integrator: the two-evaluation symplectic step of MODEL.md §9 (the paper's), or a
-// kick-drift-kick leapfrog with one rate evaluation per step (beyond the paper).
-enum class Integrator { Symplectic, Leapfrog };
+// kick-drift-kick leapfrog with one rate evaluation per step, or DualSPHysics's Verlet, also one
+// (both beyond the paper).
+enum class Integrator { Symplectic, Leapfrog, Verlet };
 enum class BoundaryMethod { Repulsive, Dynamic, Extrapolated };
 enum class DensityDiffusion { None, MolteniColagrossi, Fourtakas };
 enum class Rheology { Newtonian, HBP };

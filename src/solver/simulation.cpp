@@ -328,7 +328,14 @@ void Simulation::update_and_check(Update&& update, bool check_state) {
 }
 
 double Simulation::step() {
-  return cfg_.integrator == Integrator::Leapfrog ? step_leapfrog() : step_symplectic();
+  switch (cfg_.integrator) {
+    case Integrator::Leapfrog:
+      return step_leapfrog();
+    case Integrator::Verlet:
+      return step_verlet();
+    default:
+      return step_symplectic();
+  }
 }
 
 double Simulation::step_symplectic() {
@@ -482,6 +489,52 @@ double Simulation::step_leapfrog() {
     p.rho0[i] = predicted;
     pressure_and_inputs(i);
   }
+}
+
+// DualSPHysics's Verlet (MODEL.md M-53): from the rates at t_n, r += dt u + dt^2/2 du/dt,
+// u(n+1) = u(n-1) + 2 dt du/dt and rho likewise (u(n-1), rho(n-1) in vel0, rho0: a checkpoint
+// keeps them), every kVerletSteps-th step forward Euler from u(n) instead (it damps the two-step
+// scheme's odd-even mode); then the rates at t_n + dt, at the state itself.
+double Simulation::step_verlet() {
+  constexpr long kVerletSteps = 40;  // DualSPHysics's VerletSteps
+  const auto t_step = std::chrono::steady_clock::now();
+  const double before = timings_.neighbours + timings_.rates + timings_.viscous;
+  Particles& p = p_;
+  const double dt = dt_, t0 = time_;
+  const bool dbc = cfg_.boundary == BoundaryMethod::Dynamic;
+  const TimeStepBounds b0 = bounds_;
+  const bool euler = steps_ % kVerletSteps == 0;
+  const double span = euler ? dt : 2.0 * dt;
+  time_ += dt;
+  ++steps_;
+  plan_walls(t0, t0 + dt);
+  update_and_check(
+      [&](std::size_t i) __attribute__((always_inline)) {
+        p.pos0[i] = p.pos[i];  // (moving walls are placed from it)
+        keep_lagged(i);
+        if (p.kind[i] == Kind::Fluid) {
+          const Vec u = p.vel[i];
+          p.pos[i] += (u + p.correction(i)) * dt + p.acc[i] * (0.5 * dt * dt);
+          neighbours_.wrap(p.pos[i]);
+          p.vel[i] = (euler ? u : p.vel0[i]) + p.acc[i] * span;
+          p.vel0[i] = u;
+        }
+        if (p.kind[i] == Kind::Fluid || dbc) {
+          const double rho = p.rho[i];
+          p.rho[i] = (euler ? rho : p.rho0[i]) + p.drho[i] * span;
+          if (p.kind[i] == Kind::Boundary) p.rho[i] = std::max(p.rho[i], eos_[p.phase[i]].rho0);
+          p.rho0[i] = rho;
+        }
+        move_boundary(i, t0, t0 + dt);
+      },
+      true);
+  if (pore_) pore_pressure_step(dt);
+  if (std::isfinite(cfg_.target_velocity)) control_current(dt);
+  compute_rates();
+  close_step({std::min(b0.force, bounds_.force), std::min(b0.courant, bounds_.courant),
+              std::min(b0.viscous, bounds_.viscous)},
+             t_step, before);
+  return dt;
 }
 
 // After a step's last evaluation: the next step from the smallest bounds of the step's

@@ -118,6 +118,7 @@ class Simulation {
   void init(bool fresh);
   double step_symplectic();
   double step_leapfrog();
+  double step_verlet();
   void close_leapfrog(std::size_t i, double half_dt);
   void close_step(const TimeStepBounds& bmin, std::chrono::steady_clock::time_point t_step,
                   double before);

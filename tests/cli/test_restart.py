@@ -8,7 +8,8 @@ gate, so that every kind of state is exercised). Usage: test_restart.py SEDSPH S
   restarted gives the uninterrupted run's frames and series byte for byte: the Koshizuka-Oka
   dam break, the granular collapse and Spinewine at dx = 0.02 m on one thread, the first and the
   last on two as well (the checkpoint keeps the neighbour list's build positions), and the
-  leapfrog integrator on the piston wave maker and (two threads) the Koshizuka-Oka dam break;
+  leapfrog on the piston wave maker and (two threads) the Koshizuka-Oka dam break, Verlet on the
+  piston;
 - SIGTERM makes a run write a checkpoint and frames/interrupted.vtu and exit 5; the run
   restarts; a second signal exits at once (128 + signal number);
 - a corrupt newest checkpoint is skipped for the older one; a case that changed is refused;
@@ -166,6 +167,7 @@ with tempfile.TemporaryDirectory() as tmp:
             ("Rondon loose, pore pressure", "rondon_loose_pore_pressure.toml", rp, 1505, 1),
             ("Koshizuka-Oka, 2 threads", "dambreak_koshizuka.toml", ko_sets, 333, 2),
             ("piston wave maker, leapfrog", "wavemaker_piston.toml", wm + leapfrog, 777, 1),
+            ("piston wave maker, Verlet", "wavemaker_piston.toml", wm + ["--set", 'numerics.integrator="verlet"'], 777, 1),
             ("Koshizuka-Oka, leapfrog, 2 threads", "dambreak_koshizuka.toml", ko_sets + leapfrog, 333, 2),
             ("Spinewine dx = 0.02, 2 threads", "spinewine_dambreak.toml", sw, 77, 2)):
         tag = "".join(c for c in label if c.isalnum())

@@ -1,11 +1,14 @@
-// The time integrators (MODEL.md M-40, M-52) converge at second order in the step: a free patch
-// of water falls from its hydrostatic start, its pressure released in acoustic waves; the
-// positions at T from CFL 0.4, 0.2 and 0.1 against those from CFL 0.0125, each run's overshoot
-// of T taken back by its particles' velocities and accelerations (a third-order remainder).
+// The time integrators converge at their orders in the step: the symplectic step and the leapfrog
+// (MODEL.md M-40, M-52) at second order, DualSPHysics's Verlet (M-53) at first (its forward-Euler
+// steps). A free patch of water falls from its hydrostatic start, its pressure released in
+// acoustic waves; the positions at T from CFL 0.4, 0.2 and 0.1 against those from CFL 0.0125,
+// each run's overshoot of T taken back by its particles' velocities and accelerations (a
+// third-order remainder).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <map>
+#include <utility>
 
 #include "io/case_file.hpp"
 #include "solver/simulation.hpp"
@@ -39,7 +42,9 @@ min = [0.0, 0.0]
 max = [0.2, 0.2]
 )",
                           "patch.toml");
-  cfg.integrator = integrator == "leapfrog" ? Integrator::Leapfrog : Integrator::Symplectic;
+  cfg.integrator = integrator == "leapfrog" ? Integrator::Leapfrog
+                   : integrator == "verlet" ? Integrator::Verlet
+                                            : Integrator::Symplectic;
   cfg.cfl = cfl;
   Simulation sim(cfg);
   sim.set_serial(true);
@@ -60,17 +65,21 @@ double largest_difference(const std::map<std::uint32_t, Vec>& a,
 }
 }  // namespace
 
-TEST(Integrators, BothConvergeAtSecondOrderInTheStep) {
-  for (const std::string integrator : {"symplectic", "leapfrog"}) {
+TEST(Integrators, EachConvergesAtItsOrderInTheStep) {
+  // (Verlet measures 2.2 and 1.7 here: its Euler steps, one in 40, make it first order as the
+  // step shrinks)
+  for (const auto& [integrator, order] :
+       {std::pair{"symplectic", 2.0}, std::pair{"leapfrog", 2.0}, std::pair{"verlet", 1.0}}) {
     const auto reference = positions_at_end(integrator, 0.0125);
     double e[3];
     const double cfl[3] = {0.4, 0.2, 0.1};
     for (int k = 0; k < 3; ++k)
       e[k] = largest_difference(positions_at_end(integrator, cfl[k]), reference);
-    // observed orders; a first-order method would give 1 (the reference's own error is
-    // 1/64 of the CFL 0.1 one's)
+    // observed orders (the reference's own error is 1/64 of the CFL 0.1 one's at second order)
     const double order1 = std::log2(e[0] / e[1]), order2 = std::log2(e[1] / e[2]);
-    EXPECT_GT(order1, 1.7) << integrator << ": errors " << e[0] << ", " << e[1] << ", " << e[2];
-    EXPECT_GT(order2, 1.7) << integrator << ": errors " << e[0] << ", " << e[1] << ", " << e[2];
+    EXPECT_GT(order1, order - 0.3)
+        << integrator << ": errors " << e[0] << ", " << e[1] << ", " << e[2];
+    EXPECT_GT(order2, order - 0.3)
+        << integrator << ": errors " << e[0] << ", " << e[1] << ", " << e[2];
   }
 }
