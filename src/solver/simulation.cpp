@@ -419,17 +419,16 @@ double Simulation::step_symplectic() {
   if (std::isfinite(cfg_.target_velocity)) control_current(dt);
   compute_rates();
   // SPHysics2D takes the smaller of the bounds found in the evaluations of the step.
-  TimeStepBounds bmin{std::min({b0.force, b1.force, bounds_.force}),
-                      std::min({b0.courant, b1.courant, bounds_.courant}),
-                      std::min({b0.viscous, b1.viscous, bounds_.viscous})};
-  close_step(bmin, t_step, before);
+  close_step(smallest(smallest(b0, b1), bounds_), t_step, before);
   return dt;
 }
 
-// Kick-drift-kick (MODEL.md M-49): half a kick with the rates at t_n, a drift over the whole step
+// Kick-drift-kick (MODEL.md M-52): half a kick with the rates at t_n, a drift over the whole step
 // with the half-step velocity, one evaluation at t_n + dt with the velocities and densities
 // predicted there by the old rates, the closing half kick with the new ones. That evaluation's
-// inputs stay in vel0 and rho0, where a checkpoint keeps them: a restart evaluates the same state.
+// inputs stay in vel0 and rho0, where a checkpoint keeps them: a restart evaluates the same state
+// (so the pore pressure and the current's controller, which the evaluation reads, are updated
+// before it, the controller from the predicted velocities).
 double Simulation::step_leapfrog() {
   const auto t_step = std::chrono::steady_clock::now();
   const double before = timings_.neighbours + timings_.rates + timings_.viscous;
@@ -437,9 +436,6 @@ double Simulation::step_leapfrog() {
   const double dt = dt_, t0 = time_;
   const bool dbc = cfg_.boundary == BoundaryMethod::Dynamic;
   const TimeStepBounds b0 = bounds_;
-  auto density = [&](std::size_t i, double rho) {  // (dynamic walls never fall below rho0)
-    return p.kind[i] == Kind::Fluid ? rho : std::max(rho, eos_[p.phase[i]].rho0);
-  };
   time_ += dt;  // (before the checks: their diagnostics name the step and time they reject)
   ++steps_;
   plan_walls(t0, t0 + dt);
@@ -454,21 +450,19 @@ double Simulation::step_leapfrog() {
           p.vel[i] = p.vel0[i] + p.acc[i] * (0.5 * dt);  // predicted v(n+1)
         }
         if (p.kind[i] == Kind::Fluid || dbc) {
-          p.rho0[i] = density(i, p.rho[i] + p.drho[i] * (0.5 * dt));  // rho(n+1/2)
-          p.rho[i] = density(i, p.rho0[i] + p.drho[i] * (0.5 * dt));  // predicted rho(n+1)
+          p.rho0[i] = floored(i, p.rho[i] + p.drho[i] * (0.5 * dt));  // rho(n+1/2)
+          p.rho[i] = floored(i, p.rho0[i] + p.drho[i] * (0.5 * dt));  // predicted rho(n+1)
         }
         move_boundary(i, t0, t0 + dt);
       },
       true);
+  if (pore_) pore_pressure_step(dt);
+  if (std::isfinite(cfg_.target_velocity)) control_current(dt);
   compute_rates();
   // the closing half kick; the evaluation's inputs go to vel0 and rho0, for a restart
   update_and_check(
       [&](std::size_t i) __attribute__((always_inline)) { close_leapfrog(i, 0.5 * dt); }, true);
-  if (pore_) pore_pressure_step(dt);
-  if (std::isfinite(cfg_.target_velocity)) control_current(dt);
-  close_step({std::min(b0.force, bounds_.force), std::min(b0.courant, bounds_.courant),
-              std::min(b0.viscous, bounds_.viscous)},
-             t_step, before);
+  close_step(smallest(b0, bounds_), t_step, before);
   return dt;
 }
 
@@ -483,9 +477,8 @@ double Simulation::step_leapfrog() {
     p.vel0[i] = predicted;
   }
   if (p.kind[i] == Kind::Fluid || dbc) {
-    const double predicted = p.rho[i], half = p.rho0[i];
-    p.rho[i] = half + p.drho[i] * half_dt;
-    if (p.kind[i] == Kind::Boundary) p.rho[i] = std::max(p.rho[i], eos_[p.phase[i]].rho0);
+    const double predicted = p.rho[i];
+    p.rho[i] = floored(i, p.rho0[i] + p.drho[i] * half_dt);
     p.rho0[i] = predicted;
     pressure_and_inputs(i);
   }
@@ -521,8 +514,7 @@ double Simulation::step_verlet() {
         }
         if (p.kind[i] == Kind::Fluid || dbc) {
           const double rho = p.rho[i];
-          p.rho[i] = (euler ? rho : p.rho0[i]) + p.drho[i] * span;
-          if (p.kind[i] == Kind::Boundary) p.rho[i] = std::max(p.rho[i], eos_[p.phase[i]].rho0);
+          p.rho[i] = floored(i, (euler ? rho : p.rho0[i]) + p.drho[i] * span);
           p.rho0[i] = rho;
         }
         move_boundary(i, t0, t0 + dt);
@@ -531,9 +523,7 @@ double Simulation::step_verlet() {
   if (pore_) pore_pressure_step(dt);
   if (std::isfinite(cfg_.target_velocity)) control_current(dt);
   compute_rates();
-  close_step({std::min(b0.force, bounds_.force), std::min(b0.courant, bounds_.courant),
-              std::min(b0.viscous, bounds_.viscous)},
-             t_step, before);
+  close_step(smallest(b0, bounds_), t_step, before);
   return dt;
 }
 

@@ -1,6 +1,7 @@
 // The time-stepping solver: rates of change from the SPH sums (rates.cpp and the passes it
 // calls) and the symplectic integrator with a variable time step (MODEL.md §9).
 #pragma once
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 #include <string>
@@ -120,6 +121,10 @@ class Simulation {
   double step_leapfrog();
   double step_verlet();
   void close_leapfrog(std::size_t i, double half_dt);
+  // A density update of particle i: a dynamic wall particle's never falls below its rho0.
+  double floored(std::size_t i, double rho) const {
+    return p_.kind[i] == Kind::Fluid ? rho : std::max(rho, eos_[p_.phase[i]].rho0);
+  }
   void close_step(const TimeStepBounds& bmin, std::chrono::steady_clock::time_point t_step,
                   double before);
   // The state check: the first fluid particle with a non-finite value or a density out of

@@ -2,6 +2,7 @@
 // per-thread totals), the bounds of one evaluation, and the step they give. The bounds are
 // formed in Simulation::update_bounds and the step in Simulation::next_dt (time_step.cpp).
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -15,6 +16,11 @@ const char* to_string(DtLimit l);
 struct TimeStepBounds {
   double force = HUGE_VAL, courant = HUGE_VAL, viscous = HUGE_VAL;
 };
+// Each bound the smaller of two evaluations' (SPHysics2D takes the smallest of a step's).
+inline TimeStepBounds smallest(const TimeStepBounds& a, const TimeStepBounds& b) {
+  return {std::min(a.force, b.force), std::min(a.courant, b.courant),
+          std::min(a.viscous, b.viscous)};
+}
 
 // One thread's share of a force pass's reductions over the fluid particles (own cache line).
 struct alignas(64) ForceTotals {

@@ -8,8 +8,8 @@ gate, so that every kind of state is exercised). Usage: test_restart.py SEDSPH S
   restarted gives the uninterrupted run's frames and series byte for byte: the Koshizuka-Oka
   dam break, the granular collapse and Spinewine at dx = 0.02 m on one thread, the first and the
   last on two as well (the checkpoint keeps the neighbour list's build positions), and the
-  leapfrog on the piston wave maker and (two threads) the Koshizuka-Oka dam break, Verlet on the
-  piston;
+  leapfrog on the piston wave maker, a channel with a current and (two threads) the
+  Koshizuka-Oka dam break, Verlet on the piston;
 - SIGTERM makes a run write a checkpoint and frames/interrupted.vtu and exit 5; the run
   restarts; a second signal exits at once (128 + signal number);
 - a corrupt newest checkpoint is skipped for the older one; a case that changed is refused;
@@ -168,6 +168,10 @@ with tempfile.TemporaryDirectory() as tmp:
             ("Koshizuka-Oka, 2 threads", "dambreak_koshizuka.toml", ko_sets, 333, 2),
             ("piston wave maker, leapfrog", "wavemaker_piston.toml", wm + leapfrog, 777, 1),
             ("piston wave maker, Verlet", "wavemaker_piston.toml", wm + ["--set", 'numerics.integrator="verlet"'], 777, 1),
+            # (the current's controller: its body force is read by the leapfrog's evaluation)
+            ("channel with a current, leapfrog", "channel_over_fixed_bed.toml",
+             ["--set", "run.end_time=0.2", "--set", "run.output_interval=0.05", "--set", "run.checkpoint_interval=0.1",
+              "--set", "physics.target_velocity=0.001"] + leapfrog, 150, 1),
             ("Koshizuka-Oka, leapfrog, 2 threads", "dambreak_koshizuka.toml", ko_sets + leapfrog, 333, 2),
             ("Spinewine dx = 0.02, 2 threads", "spinewine_dambreak.toml", sw, 77, 2)):
         tag = "".join(c for c in label if c.isalnum())
